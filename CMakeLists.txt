@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(roverkit VERSION 0.1.0 LANGUAGES CXX)
+
+# Design-optimization and sweep toolkit for planetary rovers on soft soil.
+# Modules: engine (multibody dynamics + terramechanics), optimize (sweeps and
+# optimizers), identify (soil identification), studies (predefined studies).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every executable lands in <build>/bin: scripts outside the project rely on it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(ROVER_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ROVER_BUILD_BENCH "Build the Google Benchmark executables" ON)
+set(ROVER_WITH_MPI AUTO CACHE STRING "Build the MPI sweep runner (Open MPI from Debian): AUTO, ON or OFF")
+option(ROVER_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(RoverDependencies)
+include(RoverVersion)
+
+add_library(rover_warnings INTERFACE)
+target_compile_options(rover_warnings INTERFACE -Wall -Wextra)
+if(ROVER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(optimize)
+add_subdirectory(identify)
+add_subdirectory(studies)
+
+if(ROVER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROVER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

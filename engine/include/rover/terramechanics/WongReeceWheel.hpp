@@ -1,0 +1,145 @@
+#pragma once
+/// \file WongReeceWheel.hpp
+/// The rigid wheel on deformable soil (Sections 3.2.3 and 4.3): from the wheel
+/// state in its own plane (sinkage z, sinkage rate, forward velocity v_t of the
+/// centre, angular velocity omega) to the soil reactions F_t, R_c, F_n, T_r
+/// (Eqs. 3.7-3.10), the drawbar pull F_D = F_t - R_c (Eq. 4.1) and the reactions
+/// resolved at the contact point. Knows nothing of multibody systems.
+///
+/// Signs (wheel plane, x forward, z up; omega > 0 rolls the wheel towards +x):
+///   traction F_t  : x-component of the shear force on the wheel [N]
+///   resistance R_c: compaction resistance, the x-force on the wheel is -R_c;
+///                   it always opposes v_t (R_c has the sign of v_t) [N]
+///   normal F_n    : upward soil reaction, never negative [N]
+///   torque T_r    : shear torque about the axle; the torque on the wheel is
+///                   -T_r about +omega. It opposes the rotation when driving or
+///                   skidding; when braking (|v_t| > |r omega|, same signs) the
+///                   shear acts backwards and T_r assists the rotation: that is
+///                   the torque the brake works against.
+///
+/// Motion regimes (Section 4.3). Slip generalizes Eq. (3.12) to every regime:
+///   i = (r omega - v_t) / max(|r omega|, |v_t|)   (in the direction of travel)
+/// which is Eq. (3.12) when driving (|r omega| >= |v_t|, i in [0, 1]) and Wong's
+/// skid (r omega - v_t)/v_t when braking (i in [-1, 0)); i = -1 is a locked
+/// wheel, i < -1 skidding (wheel turning against the travel). The contact patch
+/// lies ahead of the wheel in the direction of travel, so a wheel moving
+/// backwards is the mirror image of one moving forwards.
+///
+/// Regularization (parameter speed_regularization = v_eps, default 1 mm/s):
+///   - for |v_t| < v_eps the forward and backward patches are blended with a
+///     C1 smoothstep of v_t/v_eps, so R_c, F_t and T_r change sign continuously;
+///   - the shear stress is scaled by a C1 smoothstep of max(|v_t|, |r omega|)/v_eps,
+///     so that at rest the reaction is purely normal and the undefined slip at
+///     (0, 0) cannot produce a jump.
+///   Outside these bands (|v_t| >= v_eps, or max speed >= v_eps) the model is
+///   exactly the classical one. The forces are continuous in (z, dz/dt, v_t, omega).
+///
+/// Damping (Azimi et al., Eq. 3.9): F_n gains c_z dz/dt, where dz/dt is the
+/// sinkage rate (positive when sinking), i.e. the thesis's -c_z zdot with zdot
+/// the upward velocity of the centre: the term resists the motion in both
+/// directions and vanishes at steady state. It engages linearly over the first
+/// damping_engagement_depth of sinkage (Hunt-Crossley style) so that F_n is
+/// continuous at touchdown, and F_n is clipped at zero (soil does not pull).
+
+#include <string>
+
+#include "rover/terramechanics/ContactPatch.hpp"
+#include "rover/terramechanics/Soil.hpp"
+
+namespace rover::terra {
+
+/// Rigid wheel geometry.
+struct Wheel {
+  double radius = 0.175;        ///< [m] (RCP wheel)
+  double width = 0.15;          ///< [m]
+  double grouser_height = 0.0;  ///< [m], added to the radius (Section 2.3)
+  double effectiveRadius() const { return radius + grouser_height; }
+};
+
+/// Model choices and regularization parameters.
+struct WheelModelOptions {
+  StressModel stress = StressModel::WongReece;
+  double speed_regularization = 1e-3;      ///< v_eps [m/s], see file comment
+  double damping_engagement_depth = 1e-3;  ///< [m]
+};
+
+/// Wheel state in the wheel plane.
+struct WheelState {
+  double z = 0.0;      ///< sinkage of the lowest point below the undisturbed surface [m]
+  double z_dot = 0.0;  ///< sinkage rate, positive when sinking [m/s]
+  double v_t = 0.0;    ///< forward velocity of the wheel centre [m/s]
+  double omega = 0.0;  ///< angular velocity, positive rolls towards +x [rad/s]
+};
+
+enum class MotionRegime {
+  NoContact,
+  Rest,
+  DrivingForward,   ///< v_t >= 0, r omega > 0, r omega >= v_t
+  BrakingForward,   ///< v_t > 0, r omega >= 0, v_t > r omega
+  DrivingBackward,  ///< v_t <= 0, r omega < 0, |r omega| >= |v_t|
+  BrakingBackward,  ///< v_t < 0, r omega <= 0, |v_t| > |r omega|
+  SkiddingForward,  ///< v_t > 0, r omega < 0
+  SkiddingBackward  ///< v_t < 0, r omega > 0
+};
+const char* toString(MotionRegime regime);
+
+/// Soil reactions and the internals worth recording.
+struct WheelForces {
+  double traction = 0.0;          ///< F_t [N]
+  double resistance = 0.0;        ///< R_c [N]
+  double normal = 0.0;            ///< F_n including damping [N]
+  double resisting_torque = 0.0;  ///< T_r [N m]
+  double drawbar_pull = 0.0;      ///< F_D = F_t - R_c, Eq. (4.1) [N]
+  double damping = 0.0;           ///< the damping part of F_n [N]
+  // Reactions resolved at the contact point (Section 3.2.3).
+  double contact_tangential = 0.0;  ///< F_t - R_c [N]
+  double contact_normal = 0.0;      ///< F_n [N]
+  double contact_torque = 0.0;      ///< T_r - r (F_t - R_c) [N m]
+  // Internals.
+  double slip = 0.0;                     ///< generalized slip, see file comment [-]
+  double theta1 = 0.0;                   ///< entry angle [rad]
+  double theta2 = 0.0;                   ///< exit angle [rad] (always 0)
+  double theta_m = 0.0;                  ///< angle of maximum normal stress [rad]
+  double shear_displacement_exit = 0.0;  ///< j at theta_2, the largest |j| [m]
+  MotionRegime regime = MotionRegime::NoContact;
+};
+
+/// Generalized slip of the file comment, in the direction of travel of the
+/// patch (v >= 0 side). Returns 0 when both speeds are zero.
+double generalizedSlip(double v_t, double omega, double radius);
+/// Section 4.3 regime of a state (Rest below the regularization speed).
+MotionRegime classifyRegime(double v_t, double omega, double radius, double speed_regularization);
+
+/// The soil parameters of `soil` in the template form of ContactPatch.hpp.
+SoilParamsT<double> soilParams(const Soil& soil);
+
+/// A wheel on a soil: a small value type, cheap to copy (about 200 bytes).
+class WongReeceWheel {
+ public:
+  WongReeceWheel(const Wheel& wheel, const Soil& soil, const WheelModelOptions& options = {});
+
+  /// All regimes, with regularization and damping (the dynamic model).
+  WheelForces evaluate(const WheelState& state) const;
+
+  /// Steady forward travel at slip i in [-1, 1] and sinkage z: no damping, no
+  /// regularization (the quasi-static test bed of Section 4.3.1).
+  WheelForces evaluateAtSlip(double z, double slip) const;
+
+  /// Replaces the soil (e.g. by the multipass soil of Multipass.hpp).
+  void setSoil(const Soil& soil);
+
+  const Wheel& wheel() const { return wheel_; }
+  const Soil& soil() const { return soil_; }
+  const WheelModelOptions& options() const { return options_; }
+  const SoilParamsT<double>& params() const { return params_; }
+
+ private:
+  PatchForcesT<double> patch(double z, double slip) const;
+
+  Wheel wheel_;
+  Soil soil_;
+  WheelModelOptions options_;
+  SoilParamsT<double> params_;
+};
+
+}  // namespace rover::terra

@@ -1,0 +1,17 @@
+# optimize: parameter sweeps (grids, lists, ranges, Latin hypercubes; OpenMP,
+# shards, MPI) and optimization drivers (NLopt, Ipopt). One library,
+# rover::optimize. Sources are picked up by glob: add a file, re-run cmake.
+file(GLOB_RECURSE OPTIMIZE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(optimize ${OPTIMIZE_SOURCES})
+add_library(rover::optimize ALIAS optimize)
+target_include_directories(optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(optimize
+  PUBLIC engine OpenMP::OpenMP_CXX
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads rover_warnings)
+
+file(GLOB OPTIMIZE_APPS CONFIGURE_DEPENDS apps/*.cpp)
+foreach(app_src ${OPTIMIZE_APPS})
+  get_filename_component(app ${app_src} NAME_WE)
+  add_executable(${app} ${app_src})
+  target_link_libraries(${app} PRIVATE optimize CLI11::CLI11 rover_warnings)
+endforeach()

@@ -1,0 +1,1 @@
+# studies: the study framework (framework/) and the predefined study executables.

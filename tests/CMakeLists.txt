@@ -1,0 +1,23 @@
+# GoogleTest suites, one executable per module (sources by glob: drop a
+# *Test.cpp into the module's folder and re-run cmake), registered with CTest
+# through gtest_discover_tests.
+function(rover_add_test_suite name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock rover_warnings)
+  target_compile_definitions(${name} PRIVATE
+    ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
+endfunction()
+
+rover_add_test_suite(core_tests core engine)
+rover_add_test_suite(terramechanics_tests terramechanics engine)
+rover_add_test_suite(multibody_tests multibody engine)
+rover_add_test_suite(optimize_tests optimize optimize)
+rover_add_test_suite(identify_tests identify identify)
+if(TARGET studies_framework)
+  rover_add_test_suite(studies_tests studies studies_framework optimize)
+endif()
