@@ -1,6 +1,9 @@
 # identify: soil parameter identification from drawbar-pull/slip experiments
 # with Ceres. One library, rover::identify.
 file(GLOB_RECURSE IDENTIFY_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+if(NOT IDENTIFY_SOURCES)
+  return()
+endif()
 add_library(identify ${IDENTIFY_SOURCES})
 add_library(rover::identify ALIAS identify)
 target_include_directories(identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -2,6 +2,9 @@
 # shards, MPI) and optimization drivers (NLopt, Ipopt). One library,
 # rover::optimize. Sources are picked up by glob: add a file, re-run cmake.
 file(GLOB_RECURSE OPTIMIZE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+if(NOT OPTIMIZE_SOURCES)
+  return()
+endif()
 add_library(optimize ${OPTIMIZE_SOURCES})
 add_library(rover::optimize ALIAS optimize)
 target_include_directories(optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
