@@ -1,0 +1,44 @@
+#pragma once
+/// \file Plot.hpp
+/// Figures like the thesis's, drawn by gnuplot (Debian's gnuplot-nox) when it
+/// is installed: one curve per series, axis labels with units, a legend.
+/// writePlot() writes <dir>/<name>.dat (the data, gnuplot blocks), <name>.gp
+/// (the script) and, when gnuplot runs, <name>.png and <name>.svg. Without
+/// gnuplot it prints one warning line and returns false; callers carry on.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rover {
+
+struct PlotSeries {
+  std::string title;
+  std::vector<double> x;
+  std::vector<double> y;
+  /// gnuplot style: "linespoints" (default), "lines", "points".
+  std::string style = "linespoints";
+  /// Dash type: 1 solid (default), 2 dashed, ...
+  int dash = 1;
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string xlabel;  ///< with units, e.g. "Normal force F_n [N]"
+  std::string ylabel;
+  std::vector<PlotSeries> series;
+  std::string legend_position = "top left";
+  /// Optional extra gnuplot commands (e.g. "set yrange [0:*]").
+  std::vector<std::string> extra;
+};
+
+/// Path of the gnuplot program, or empty when it is not installed.
+std::string gnuplotProgram();
+
+/// Writes the data, the script and (if gnuplot is available) PNG and SVG.
+/// Files are written atomically. Returns true when the images were produced.
+/// Set quiet to suppress the missing-gnuplot warning.
+bool writePlot(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec,
+               bool quiet = false);
+
+}  // namespace rover
