@@ -32,7 +32,7 @@ TEST(ClosedForm, CompactionResistanceLiteralModel) {
     for (double z : {1e-4, 3e-3, 0.02, 0.08}) {
       const double expected = wheel.width * soil.pressureModulus(wheel.width) * std::pow(z, n + 1) / (n + 1);
       const auto f = w.evaluateAtSlip(z, 0.3);
-      EXPECT_NEAR(f.resistance, expected, 1e-7 * expected) << "n=" << n << " z=" << z;
+      EXPECT_NEAR(f.resistance, expected, 1e-6 * expected) << "n=" << n << " z=" << z;
       EXPECT_EQ(f.traction, 0.0);
       EXPECT_EQ(f.resisting_torque, 0.0);
     }

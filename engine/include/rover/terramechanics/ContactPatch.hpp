@@ -29,7 +29,7 @@
 /// Gauss-Legendre rule integrates slowly for non-integer n. Each interval
 /// [front: theta_m..theta_1, rear: 0..theta_m] is mapped to u in [0, 1] with the
 /// singular end at u = 0 and theta - end = width * u^p (p = kMapPower), which
-/// turns (theta_1 - theta)^n du into u^(p n + p - 1) du, smooth enough for a
+/// turns (theta_1 - theta)^n dtheta into u^(2n + 1) du (p = 2), smooth enough for a
 /// fixed Gauss-Legendre rule of kNodes nodes to reach 1e-6 relative accuracy
 /// over n in [0.5, 1.5] (tests/terramechanics/QuadratureTest.cpp). The nodes
 /// are fixed, so the discrete model is smooth in every parameter.
@@ -72,7 +72,7 @@ namespace detail {
 /// Gauss-Legendre rule on [0, 1] pre-combined with the map theta = end + w u^p.
 struct PatchRule {
   static constexpr int kNodes = 10;
-  static constexpr int kMapPower = 3;
+  static constexpr int kMapPower = 2;
   std::array<double, kNodes> u_pow{};   ///< u_k^p
   std::array<double, kNodes> weight{};  ///< W_k p u_k^(p-1)
 };
@@ -103,8 +103,9 @@ inline T shearMobilization(const T& j, const T& K) {
 /// Stress integrals for forward travel with slip `slip` (1 = spinning in place,
 /// 0 = pure rolling, -1 = locked wheel) at sinkage z of the lowest point below
 /// the undisturbed surface. r is the effective radius, b the width. Sinkage is
-/// clamped to (0, r]; z <= 0 returns zeros. Cost: 2 kNodes sin/cos pairs,
-/// kNodes pow and 2 kNodes exp (half with StressModel::Literal).
+/// clamped to (0, r]; z <= 0 returns zeros. Cost when driving: 2 kNodes sin/cos
+/// pairs, kNodes pow and 2 kNodes exp (half with StressModel::Literal); when
+/// braking with a sign change of j, one more segment and a short Newton solve.
 template <class T>
 PatchForcesT<T> patchForces(const SoilParamsT<T>& soil, const T& r, const T& b, T z, const T& slip,
                             StressModel model) {
@@ -138,45 +139,86 @@ PatchForcesT<T> patchForces(const SoilParamsT<T>& soil, const T& r, const T& b, 
 
   T Rc{}, Ft{}, Fns{}, Fnt{}, Tr{};
   const auto& rule = detail::patchRule();
-  for (int k_node = 0; k_node < detail::PatchRule::kNodes; ++k_node) {
-    const double up = rule.u_pow[k_node];
-    const double wk = rule.weight[k_node];
-    // Front node: theta = theta_1 - delta, delta = front_width * u^p. Writing
-    // cos(theta) - cos(theta_1) through delta avoids the cancellation near theta_1.
-    const T delta = front_width * up;
+  constexpr int N = detail::PatchRule::kNodes;
+  auto addNode = [&](const T& w, const T& sin_t, const T& cos_t, const T& sigma, const T& j) {
+    const T tau = (soil.c + sigma * soil.tan_phi) * detail::shearMobilization(j, soil.K);  // Eq. (3.13)
+    Rc += w * sigma * sin_t;  // Eq. (3.7)
+    Ft += w * tau * cos_t;    // Eq. (3.8)
+    Fns += w * sigma * cos_t;  // Eq. (3.9)
+    Fnt += w * tau * sin_t;
+    Tr += w * tau;  // Eq. (3.10)
+  };
+  // sigma at the front angle theta_1 - delta, Eq. (3.11). cos(theta) - cos(theta_1)
+  // is written through delta to avoid the cancellation near theta_1.
+  auto frontStress = [&](const T& delta, T& sin_t, T& cos_t) {
     const T sd = sin(delta);
     const T cd = cos(delta);
     const T one_minus_cd = sd * sd / (T(1.0) + cd);
-    const T dcos = sin1 * sd - cos1 * one_minus_cd;  // cos(theta) - cos(theta_1) > 0
-    const T cos_t = cos1 + dcos;
-    const T sin_t = sin1 * cd - cos1 * sd;
-    const T sigma = k * detail::powPositive(T(r * dcos), soil.n);
-    const T strength = soil.c + sigma * soil.tan_phi;
-    {
-      const T j = r * (delta - one_minus_i * (sin1 - sin_t));
-      const T tau = strength * detail::shearMobilization(j, soil.K);
-      const T w = front_width * wk;
-      Rc += w * sigma * sin_t;
-      Ft += w * tau * cos_t;
-      Fns += w * sigma * cos_t;
-      Fnt += w * tau * sin_t;
-      Tr += w * tau;
+    const T dcos = sin1 * sd - cos1 * one_minus_cd;  // > 0 inside the patch
+    cos_t = cos1 + dcos;
+    sin_t = sin1 * cd - cos1 * sd;
+    return T(k * detail::powPositive(T(r * dcos), soil.n));
+  };
+  std::array<T, N> sigma_cache;
+  // Front segment theta = theta_1 - delta, delta in [d0, d0 + dw], nodes dense at d0.
+  auto front = [&](const T& d0, const T& dw, bool fill_cache) {
+    for (int q = 0; q < N; ++q) {
+      const T delta = d0 + dw * rule.u_pow[q];
+      T sin_t, cos_t;
+      const T sigma = frontStress(delta, sin_t, cos_t);
+      if (fill_cache) sigma_cache[q] = sigma;
+      addNode(dw * rule.weight[q], sin_t, cos_t, sigma, T(r * (delta - one_minus_i * (sin1 - sin_t))));
     }
-    if (has_rear) {
-      // Rear node: theta = theta_m u^p maps to the equivalent front angle
-      // theta_1 - u^p (theta_1 - theta_m), i.e. the same delta: same sigma.
-      const T theta = theta_m * up;
+  };
+  // Rear segment theta in [t0, t0 + tw] within [0, theta_m], nodes dense at t0;
+  // sigma at the equivalent front angle theta_1 - (theta/theta_m)(theta_1 - theta_m).
+  // For the whole rear interval the delta of node q equals the front node's:
+  // the cached stresses are reused.
+  auto rear = [&](const T& t0, const T& tw, bool use_cache) {
+    for (int q = 0; q < N; ++q) {
+      const T theta = t0 + tw * rule.u_pow[q];
       const T st = sin(theta);
       const T ct = cos(theta);
-      const T j = r * (theta1 - theta - one_minus_i * (sin1 - st));
-      const T tau = strength * detail::shearMobilization(j, soil.K);
-      const T w = theta_m * wk;
-      Rc += w * sigma * st;
-      Ft += w * tau * ct;
-      Fns += w * sigma * ct;
-      Fnt += w * tau * st;
-      Tr += w * tau;
+      T sigma;
+      if (use_cache) {
+        sigma = sigma_cache[q];
+      } else {
+        T unused_s, unused_c;
+        sigma = frontStress(T(theta / theta_m * front_width), unused_s, unused_c);
+      }
+      addNode(tw * rule.weight[q], st, ct, sigma, T(r * (theta1 - theta - one_minus_i * (sin1 - st))));
     }
+  };
+
+  // When braking, j(theta) may change sign at theta* inside the patch, where tau
+  // has a kink (|j|); the rule is split there so that every segment is smooth.
+  // g(theta) = theta_1 - theta - (1 - i)(sin theta_1 - sin theta) is concave with
+  // g(theta_1) = 0, so a second root exists iff g(0) < 0 and g'(theta_1) < 0;
+  // Newton from theta = 0 then climbs monotonically to it.
+  T theta_star = T(-1.0);
+  if (slip < T(0.0) && one_minus_i * cos1 < T(1.0) && theta1 < one_minus_i * sin1) {
+    T x = T(0.0);
+    for (int it = 0; it < 60; ++it) {
+      const T g = theta1 - x - one_minus_i * (sin1 - sin(x));
+      const T dg = one_minus_i * cos(x) - T(1.0);
+      const T step = g / dg;
+      x = x - step;
+      if (!(step > T(1e-15) * theta1 || step < T(-1e-15) * theta1)) break;
+    }
+    theta_star = x;
+  }
+
+  if (!(theta_star > T(0.0))) {
+    front(T(0.0), front_width, has_rear);
+    if (has_rear) rear(T(0.0), theta_m, true);
+  } else if (theta_star > theta_m) {
+    front(T(0.0), T(theta1 - theta_star), false);
+    front(T(theta1 - theta_star), T(theta_star - theta_m), false);
+    if (has_rear) rear(T(0.0), theta_m, false);
+  } else {
+    front(T(0.0), front_width, false);
+    rear(T(0.0), theta_star, false);
+    rear(theta_star, T(theta_m - theta_star), false);
   }
   const T rb = r * b;
   out.traction = rb * Ft;

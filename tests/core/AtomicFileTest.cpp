@@ -1,0 +1,29 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "rover/core/AtomicFile.hpp"
+
+using namespace rover;
+
+// Nothing appears at the target until commit(); an abandoned file leaves no trace.
+TEST(AtomicFile, CommitOrNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / "rover_atomic_test";
+  std::filesystem::remove_all(dir);
+  const auto target = dir / "out.csv";
+  {
+    AtomicFile f(target);
+    f.stream() << "half";
+    EXPECT_FALSE(std::filesystem::exists(target));
+  }
+  EXPECT_FALSE(std::filesystem::exists(target));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  writeFileAtomic(target, "old\n");
+  {
+    AtomicFile f(target);
+    f.stream() << "new\n";
+    EXPECT_EQ(readTextFile(target), "old\n");  // the old file survives until commit
+    f.commit();
+  }
+  EXPECT_EQ(readTextFile(target), "new\n");
+}

@@ -1,0 +1,145 @@
+// Every shipped soil against the thesis tables, in the thesis units (k_phi in
+// kN/m^(n+2)), so that a unit slip in a data file cannot pass; and the error
+// messages for bad soil files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rover/core/Error.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
+
+using namespace rover;
+using namespace rover::terra;
+
+namespace {
+struct ThesisSoil {
+  const char* file;
+  const char* table;
+  double n, c, phi_deg, k_c, k_phi_kN, K;
+};
+const ThesisSoil kThesis[] = {
+    {"table3_1.toml", "Table 3.1", 1, 800, 37.2, 1370, 814, 0.025},
+    {"A.toml", "Table 4.1", 1, 220, 33.1, 1400, 2000, 0.015},
+    {"B.toml", "Table 4.1", 1, 220, 33.1, 1400, 820, 0.015},
+    {"table4_4_case1.toml", "Table 4.4", 1, 220, 33.1, 1400, 820, 0.015},
+    {"table4_4_case2.toml", "Table 4.4", 1, 220, 34.1, 1400, 1410, 0.015},
+    {"table4_4_case3.toml", "Table 4.4", 1, 220, 36.1, 1400, 2000, 0.015},
+    {"table4_8_slope1.toml", "Table 4.8", 1, 220, 33.1, 1400, 2000, 0.015},
+    {"table4_8_slope2.toml", "Table 4.8", 1, 220, 33.1, 1400, 1410, 0.015},
+    {"table4_8_slope3.toml", "Table 4.8", 1, 220, 33.1, 1400, 820, 0.015},
+    {"table4_10_senatore_sandu.toml", "Table 4.10", 0.7, 1150, 31.1, 22131, 441, 0.015},
+    {"table4_11.toml", "Table 4.11", 1, 220, 33.1, 1400, 820, 0.015},
+    {"tableA_1.toml", "Table A.1", 1, 220, 33.1, 1400, 2000, 0.015},
+};
+std::string dataDir() { return ROVER_SOURCE_DIR "/data/soils/"; }
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::temp_directory_path() / "rover_soil_tests";
+  std::filesystem::create_directories(dir);
+  auto p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kGood = R"(name = "X"
+source = "test"
+n = 1.0
+c = 220.0
+phi_deg = 33.1
+k_c = 1400.0
+k_phi = 820000.0
+K = 0.015
+)";
+
+// Replaces the line starting with `key` by `replacement` (or deletes it).
+std::string edit(const std::string& key, const std::string& replacement) {
+  std::string out, line;
+  std::istringstream in(kGood);
+  while (std::getline(in, line)) {
+    if (line.rfind(key + " ", 0) == 0) {
+      if (!replacement.empty()) out += replacement + "\n";
+    } else {
+      out += line + "\n";
+    }
+  }
+  return out;
+}
+
+void expectInputError(const std::string& text, int line, const std::string& field) {
+  const auto path = writeTemp("bad.toml", text);
+  try {
+    loadSoil(path);
+    FAIL() << "expected InputError for field " << field;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+}
+}  // namespace
+
+TEST(SoilFiles, EveryShippedSoilMatchesTheThesisInThesisUnits) {
+  for (const auto& t : kThesis) {
+    const Soil s = loadSoil(dataDir() + t.file);
+    EXPECT_EQ(s.source, t.table) << t.file;
+    EXPECT_DOUBLE_EQ(s.n, t.n) << t.file;
+    EXPECT_DOUBLE_EQ(s.c, t.c) << t.file;
+    EXPECT_NEAR(radToDeg(s.phi), t.phi_deg, 1e-12) << t.file;
+    EXPECT_DOUBLE_EQ(s.k_c, t.k_c) << t.file;
+    EXPECT_NEAR(kPhiToThesisUnits(s.k_phi), t.k_phi_kN, 1e-9) << t.file;  // kN/m^(n+2)
+    EXPECT_DOUBLE_EQ(s.K, t.K) << t.file;
+  }
+  // Table 4.9 / 4.11 multipass constants.
+  const Soil s411 = loadSoil(dataDir() + "table4_11.toml");
+  EXPECT_DOUBLE_EQ(s411.multipass.k1, 0.1178);
+  EXPECT_DOUBLE_EQ(s411.multipass.k2, 0.1672);
+  EXPECT_DOUBLE_EQ(s411.multipass.k3, 0.0348);
+}
+
+TEST(SoilFiles, UnitConversionAtTheBoundary) {
+  EXPECT_DOUBLE_EQ(kPhiFromThesisUnits(820.0), 820000.0);
+  EXPECT_DOUBLE_EQ(kPhiToThesisUnits(2.0e6), 2000.0);
+}
+
+TEST(SoilFiles, OptionalTablesTakeDefaults) {
+  const Soil s = parseSoil(kGood, "inline");
+  EXPECT_EQ(s.c_z, 0.0);
+  EXPECT_EQ(s.stress_peak.a0, 0.4);
+  EXPECT_EQ(s.stress_peak.a1, 0.3);
+  EXPECT_EQ(s.multipass.k1, 0.1178);
+  EXPECT_TRUE(s.multipass.moduli_follow_density);
+}
+
+TEST(SoilFiles, FormatRoundTrips) {
+  for (const auto& t : kThesis) {
+    const Soil s = loadSoil(dataDir() + t.file);
+    const Soil back = parseSoil(formatSoil(s, "round trip"), "formatted");
+    EXPECT_EQ(back.name, s.name);
+    EXPECT_EQ(back.n, s.n);
+    EXPECT_EQ(back.c, s.c);
+    EXPECT_EQ(back.phi, s.phi);
+    EXPECT_EQ(back.k_c, s.k_c);
+    EXPECT_EQ(back.k_phi, s.k_phi);
+    EXPECT_EQ(back.K, s.K);
+    EXPECT_EQ(back.multipass.k2, s.multipass.k2);
+  }
+}
+
+TEST(SoilFiles, BadFilesNameFileLineAndField) {
+  expectInputError(edit("k_phi", ""), 1, "k_phi");                        // missing field
+  expectInputError(edit("k_phi", "k_phi = \"soft\""), 7, "k_phi");        // not a number
+  expectInputError(edit("k_phi", "k_phi = -820000.0"), 7, "k_phi");       // negative modulus
+  expectInputError(edit("k_c", "k_c = -1.0"), 6, "k_c");
+  expectInputError(edit("K", "K = 0.0"), 8, "K");
+  expectInputError(edit("n", "n = 1.0\nkphi = 3.0"), 4, "kphi");          // misspelt key
+  expectInputError(std::string(kGood) + "[multipass]\nk1 = \"x\"\n", 10, "multipass.k1");
+  expectInputError(edit("c", "c = 220.0 extra"), 4, "");                  // TOML syntax error
+}
+
+TEST(SoilFiles, MissingFileIsAnInputError) {
+  EXPECT_THROW(loadSoil("/nonexistent/soil.toml"), InputError);
+}
