@@ -161,6 +161,7 @@ TEST(Regimes, ContinuousAcrossEveryTransition) {
       {-3 * eps, -0.5, 6 * eps, 0.0},            // v through 0 with the wheel turning backwards
       {0.05, -3 * eps / r, 0.0, 6 * eps / r},    // omega through 0: skidding -> braking
       {-3 * eps, -3 * eps / r, 6 * eps, 6 * eps / r},  // through rest, diagonally
+      {2 * eps, -3 * eps / r, -4 * eps, 6 * eps / r},  // through rest: skidding forward -> backward
       {0.05, 0.2, 0.0, 0.4},                     // r omega through v: braking -> driving
   };
   for (const auto& L : lines) {

@@ -14,23 +14,30 @@ double multipassFactor(const MultipassConstants& m, int previous_passes, double 
   return 1.0 + (1.0 - std::exp(-i / m.k1)) * m.k2 + m.k3 * previous_passes;  // Eq. (4.8)
 }
 
-Soil multipassSoil(const Soil& untouched, int previous_passes, double previous_slip) {
+void multipassSoil(const Soil& untouched, int previous_passes, double previous_slip, Soil& out) {
   if (previous_passes < 0)
     throw InputError("multipass: the number of previous passes must be >= 0, got " + std::to_string(previous_passes));
-  if (previous_passes == 0) return untouched;
   const double f = multipassFactor(untouched.multipass, previous_passes, previous_slip);
   if (!(2.0 - f > 0.0))
     throw InputError(untouched.source, 0, "multipass",
                      "soil '" + untouched.name + "': after " + std::to_string(previous_passes) +
                          " passes the compaction factor f = " + formatNumber(f) +
                          " makes K (2 - f) <= 0 (Eq. 4.10); the multipass constants do not extend this far");
+  const bool moduli = untouched.multipass.moduli_follow_density;
+  out.c = untouched.c * f;              // Eq. (4.9)
+  out.K = untouched.K * (2.0 - f);      // Eq. (4.10)
+  out.k_c = moduli ? untouched.k_c * f : untouched.k_c;  // moduli follow the density, Eq. (4.8)
+  out.k_phi = moduli ? untouched.k_phi * f : untouched.k_phi;
+  out.n = untouched.n;
+  out.phi = untouched.phi;
+  out.c_z = untouched.c_z;
+  out.stress_peak = untouched.stress_peak;
+  out.multipass = untouched.multipass;
+}
+
+Soil multipassSoil(const Soil& untouched, int previous_passes, double previous_slip) {
   Soil s = untouched;
-  s.c *= f;          // Eq. (4.9)
-  s.K *= 2.0 - f;    // Eq. (4.10)
-  if (untouched.multipass.moduli_follow_density) {
-    s.k_c *= f;      // moduli follow the density, Eq. (4.8)
-    s.k_phi *= f;
-  }
+  multipassSoil(untouched, previous_passes, previous_slip, s);
   return s;
 }
 

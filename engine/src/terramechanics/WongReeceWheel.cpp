@@ -142,7 +142,9 @@ WheelForces WongReeceWheel::evaluate(const WheelState& s) const {
 
   double Ft = 0.0, Rc = 0.0, Fn_sigma = 0.0, Fn_tau = 0.0, Tr = 0.0;
   auto add = [&](double weight, double sign, double v, double omega) {
-    const auto p = patch(s.z, generalizedSlip(v, omega, r));
+    // The slip fades with kappa as well: at rest both patches see slip 0, so
+    // the limits at (0, 0) agree whatever the direction of approach.
+    const auto p = patch(s.z, kappa * generalizedSlip(v, omega, r));
     Ft += weight * sign * p.traction;
     Rc += weight * sign * p.resistance;
     Tr += weight * sign * p.torque;

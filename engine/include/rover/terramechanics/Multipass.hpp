@@ -31,4 +31,9 @@ double multipassFactor(const MultipassConstants& constants, int previous_passes,
 /// previous_passes < 0 or K would become zero or negative.
 Soil multipassSoil(const Soil& untouched, int previous_passes, double previous_slip);
 
+/// The same into `out`, touching only the numeric parameters (no allocation:
+/// for the force element, which updates the soil at every solver iteration).
+/// `out` must start as a copy of `untouched`.
+void multipassSoil(const Soil& untouched, int previous_passes, double previous_slip, Soil& out);
+
 }  // namespace rover::terra

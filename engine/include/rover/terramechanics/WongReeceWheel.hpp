@@ -28,9 +28,10 @@
 /// Regularization (parameter speed_regularization = v_eps, default 1 mm/s):
 ///   - for |v_t| < v_eps the forward and backward patches are blended with a
 ///     C1 smoothstep of v_t/v_eps, so R_c, F_t and T_r change sign continuously;
-///   - the shear stress is scaled by a C1 smoothstep of max(|v_t|, |r omega|)/v_eps,
-///     so that at rest the reaction is purely normal and the undefined slip at
-///     (0, 0) cannot produce a jump.
+///   - the slip handed to the stress integrals and the shear stress are both
+///     scaled by kappa, a C1 smoothstep of max(|v_t|, |r omega|)/v_eps, so that
+///     at rest the reaction is purely normal, the same from every direction of
+///     approach, and the undefined slip at (0, 0) cannot produce a jump.
 ///   Outside these bands (|v_t| >= v_eps, or max speed >= v_eps) the model is
 ///   exactly the classical one. The forces are continuous in (z, dz/dt, v_t, omega).
 ///

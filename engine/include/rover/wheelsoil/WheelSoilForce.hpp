@@ -1,0 +1,113 @@
+#pragma once
+/// \file WheelSoilForce.hpp
+/// The spatial implementation of planar terramechanics (Section 4.3, Figs. 4.1
+/// and 4.2, claim of originality iv) as a force element of the multibody
+/// engine: at every solver iteration, for every wheel body,
+///   1. find the contact: the terrain below the wheel centre G, the in-plane
+///      normal n_p = (n - (n.u)u)/|.| (u the wheel axis in W), the lowest rim
+///      point P = G - r n_p, refined once with the terrain below P;
+///   2. build the wheel-plane frame: longitudinal t = u x n_p (the direction a
+///      positive spin omega = u . omega_W rolls towards), normal n_p, axis u;
+///   3. compute the planar state: sinkage z = n . (p_ground - P) along the
+///      terrain normal, sinkage rate dz/dt = -n . v_G, v_t = t . v_G, omega;
+///   4. call the wheel-soil model (WongReeceWheel, all motion regimes);
+///   5. map the reactions back into f_a: the force (F_t - R_c) t + F_n n_p
+///      (+ a lateral component along u, zero: no lateral model yet) at the
+///      wheel centre, where Eqs. (3.7)-(3.10) resolve them, and the torque
+///      -T_r u.
+/// The reactions stay in the wheel plane, as in the planar model; on a
+/// cambered wheel the normal reaction follows n_p rather than n.
+///
+/// Multipass along the track (Section 4.12): each wheel knows the wheel ahead
+/// of it in the same rut (followIn / assignRutsByPosition); a wheel of pass p
+/// sees multipassSoil(untouched, p - 1, slip of the wheel ahead), with that
+/// slip from the same evaluation (wheels are evaluated leaders first).
+///
+/// Recording: per wheel the channels <wheel>.slip, .sinkage_m, .sinkage_rate_m_s,
+/// .v_t_m_s, .omega_rad_s, .traction_N, .resistance_N, .normal_N, .torque_Nm,
+/// .drawbar_pull_N, .pass, .regime (MotionRegime as a number); and reading(k)
+/// gives the full last evaluation (frames included).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/multibody/ForceElement.hpp"
+#include "rover/terrain/Terrain.hpp"
+#include "rover/terramechanics/WongReeceWheel.hpp"
+
+namespace rover::wheelsoil {
+
+/// One wheel on soft soil.
+struct WheelSpec {
+  std::string name;
+  int body = 0;                                ///< index of the wheel body
+  mbd::Vec3 axis_B = mbd::Vec3::UnitZ();       ///< wheel axis in the body frame (unit)
+  mbd::Vec3 center_B = mbd::Vec3::Zero();      ///< wheel centre offset from the CoM, body frame [m]
+  terra::Wheel wheel;                          ///< radius, width, grousers
+  terra::Soil soil;                            ///< the untouched soil under this wheel
+};
+
+/// The last evaluation of one wheel.
+struct WheelReading {
+  terra::WheelState state;    ///< planar state handed to the model
+  terra::WheelForces forces;  ///< its reactions
+  mbd::Vec3 center_W = mbd::Vec3::Zero();   ///< wheel centre [m]
+  mbd::Vec3 contact_W = mbd::Vec3::Zero();  ///< lowest rim point P [m]
+  mbd::Vec3 t_W = mbd::Vec3::UnitX();       ///< longitudinal direction
+  mbd::Vec3 n_W = mbd::Vec3::UnitY();       ///< terrain normal
+  mbd::Vec3 u_W = mbd::Vec3::UnitZ();       ///< wheel axis
+  mbd::Vec3 force_W = mbd::Vec3::Zero();    ///< applied at the centre [N]
+  mbd::Vec3 torque_W = mbd::Vec3::Zero();   ///< applied torque [N m]
+  int pass = 1;
+};
+
+class WheelSoilForce final : public mbd::ForceElement {
+ public:
+  /// `terrain` is shared (immutable, thread-safe to query).
+  WheelSoilForce(std::string name, std::shared_ptr<const terrain::Terrain> terrain,
+                 const terra::WheelModelOptions& options = {});
+
+  /// Adds a wheel; returns its index in this element.
+  int addWheel(const WheelSpec& spec);
+  int numWheels() const { return static_cast<int>(wheels_.size()); }
+
+  /// Wheel `follower` runs in the rut of wheel `leader` (its pass number is the
+  /// leader's plus one). Throws InputError on a cycle or a bad index.
+  void followIn(int follower, int leader);
+  /// Default rut assignment: wheels whose centres lie within lateral_tolerance
+  /// [m] of each other across the heading share a rut; in each rut they follow
+  /// one another in order along heading_W (the frontmost is pass 1).
+  void assignRutsByPosition(std::span<const mbd::BodyKinematics> kinematics, const mbd::Vec3& heading_W,
+                            double lateral_tolerance);
+  /// Pass number of a wheel (1 = untouched soil).
+  int pass(int wheel) const { return slots_[static_cast<std::size_t>(wheel)].pass; }
+
+  const WheelReading& reading(int wheel) const { return slots_[static_cast<std::size_t>(wheel)].reading; }
+  const terra::WongReeceWheel& model(int wheel) const { return slots_[static_cast<std::size_t>(wheel)].model; }
+
+  void apply(const mbd::ForceInput& in, mbd::WrenchSink& out) override;
+  int numChannels() const override { return kChannelsPerWheel * numWheels(); }
+  std::string channelName(int k) const override;
+  double channelValue(int k) const override;
+
+ private:
+  static constexpr int kChannelsPerWheel = 12;
+  struct Slot {
+    terra::WongReeceWheel model;
+    terra::Soil current;  // the soil this wheel sees (multipass), reused storage
+    int leader = -1;
+    int pass = 1;
+    WheelReading reading;
+  };
+  void recomputeOrder();
+  void evaluateWheel(int k, const mbd::ForceInput& in, mbd::WrenchSink& out);
+
+  std::shared_ptr<const terrain::Terrain> terrain_;
+  terra::WheelModelOptions options_;
+  std::vector<WheelSpec> wheels_;
+  std::vector<Slot> slots_;
+  std::vector<int> order_;  // leaders before followers
+};
+
+}  // namespace rover::wheelsoil
