@@ -1,0 +1,196 @@
+// Cost of one step of the multibody engine (issue 4): augmented Lagrangian
+// formulation with projections + trapezoidal rule at h = 1 ms.
+//   BM_ChainStep/n        pendulum chain of n rods (SyntheticModels.hpp)
+//   BM_RoverLikeTree28    28 bodies, 183 equations, redundant (SyntheticModels.hpp)
+// The stage benchmarks (BM_Stage*) split the rover step into its parts.
+#include <benchmark/benchmark.h>
+
+#include "rover/multibody/Simulator.hpp"
+#include "rover/multibody/SyntheticModels.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+
+using namespace rover::mbd;
+
+namespace {
+FormulationOptions alf() {
+  FormulationOptions f;
+  f.kind = Formulation::AugmentedLagrangian;
+  return f;
+}
+IntegratorOptions trapezoidal() {
+  IntegratorOptions i;
+  i.kind = Integrator::Trapezoidal;
+  i.step = 1e-3;
+  return i;
+}
+
+void reportStats(benchmark::State& state, const Simulator& sim) {
+  const auto& st = sim.stats();
+  const double steps = static_cast<double>(std::max<long>(st.steps, 1));
+  state.counters["corr_it"] = static_cast<double>(st.corrector_iterations) / steps;
+  state.counters["alf_it"] = static_cast<double>(st.formulation_iterations) / steps;
+  state.counters["factor"] = static_cast<double>(st.factorizations) / steps;
+  state.counters["caps"] = static_cast<double>(st.corrector_cap_hits + st.formulation_cap_hits);
+}
+}  // namespace
+
+// The chain starts straight at 30 degrees from the vertical and swings; the
+// state is reset every 1000 steps (1 s, timing paused) so that every chain
+// length is measured over the same motion.
+static void BM_ChainStep(benchmark::State& state) {
+  MultibodySystem sys;
+  buildChain(sys, static_cast<int>(state.range(0)));
+  Simulator sim(sys, alf(), trapezoidal());
+  sim.setWarningHandler({});
+  const State s0 = sys.initialState();
+  State s = s0;
+  sim.initialize(s);
+  int k = 0;
+  for (auto _ : state) {
+    if (++k == 1000) {
+      state.PauseTiming();
+      s = s0;
+      sim.initialize(s);
+      k = 0;
+      state.ResumeTiming();
+    }
+    sim.step(s);
+    benchmark::DoNotOptimize(s.q.data());
+  }
+  reportStats(state, sim);
+  state.counters["bodies"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_ChainStep)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMicrosecond);
+
+static void BM_RoverLikeTree28(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  Simulator sim(sys, alf(), trapezoidal());
+  sim.setWarningHandler({});
+  State s = sys.initialState();
+  sim.initialize(s);
+  for (int k = 0; k < 200; ++k) sim.step(s);
+  for (auto _ : state) {
+    sim.step(s);
+    benchmark::DoNotOptimize(s.q.data());
+  }
+  reportStats(state, sim);
+  state.counters["equations"] = sys.layout().m;
+  state.counters["realtime_x"] =
+      benchmark::Counter(1e-3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RoverLikeTree28)->Unit(benchmark::kMicrosecond);
+
+// ---- stages of the rover step
+static void BM_StageEvaluate(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  State s = sys.initialState();
+  Terms t;
+  t.resize(sys.layout());
+  for (auto _ : state) {
+    sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+    benchmark::DoNotOptimize(t.A.data());
+  }
+}
+BENCHMARK(BM_StageEvaluate)->Unit(benchmark::kMicrosecond);
+
+static void BM_StageConstraintsOnly(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  State s = sys.initialState();
+  Terms t;
+  t.resize(sys.layout());
+  for (auto _ : state) {
+    sys.evaluate(s.t, s.q, s.v, eval::kPositions | eval::kJacobian | eval::kVelocity, t);
+    benchmark::DoNotOptimize(t.A.data());
+  }
+}
+BENCHMARK(BM_StageConstraintsOnly)->Unit(benchmark::kMicrosecond);
+
+static void BM_StageAssembleFactor(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  State s = sys.initialState();
+  Terms t;
+  t.resize(sys.layout());
+  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  LeadMatrix L;
+  L.analyze(sys.layout());
+  Eigen::VectorXd alpha = Eigen::VectorXd::Constant(sys.layout().m, 1e5);
+  const bool factor = state.range(0) != 0;
+  for (auto _ : state) {
+    L.assemble(sys.layout(), t, alpha);
+    if (factor) L.factorize();
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(factor ? "assemble+factorize" : "assemble");
+}
+BENCHMARK(BM_StageAssembleFactor)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+static void BM_StageSolve(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  State s = sys.initialState();
+  Terms t;
+  t.resize(sys.layout());
+  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  LeadMatrix L;
+  L.analyze(sys.layout());
+  Eigen::VectorXd alpha = Eigen::VectorXd::Constant(sys.layout().m, 1e5);
+  L.assemble(sys.layout(), t, alpha);
+  L.factorize();
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(sys.layout().nv());
+  for (auto _ : state) {
+    L.solveInPlace(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_StageSolve)->Unit(benchmark::kMicrosecond);
+
+// For comparison: the same L = M + A^T alpha A as an Eigen sparse matrix,
+// factored by SimplicialLDLT with the pattern analyzed once (values only per
+// iteration; the product is formed once, outside the timing).
+static void BM_StageEigenSimplicialLDLT(benchmark::State& state) {
+  MultibodySystem sys;
+  buildRoverLikeTree(sys);
+  State s = sys.initialState();
+  Terms t;
+  t.resize(sys.layout());
+  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  const Eigen::SparseMatrix<double> A = jacobianMatrix(sys.layout(), t);
+  const Eigen::SparseMatrix<double> M = massMatrix(sys.layout(), t);
+  const Eigen::SparseMatrix<double> L0 = M + 1e5 * Eigen::SparseMatrix<double>(A.transpose() * A);
+  // The pattern must hold for every orientation: full 6 x 6 blocks wherever a
+  // constraint couples two bodies (explicit zeros are structural entries).
+  const Eigen::MatrixXd dense(L0);
+  std::vector<Eigen::Triplet<double>> trip;
+  const BlockLayout& lay = sys.layout();
+  std::vector<std::pair<int, int>> pairs;
+  for (int b = 0; b < lay.num_blocks; ++b) pairs.emplace_back(b, b);
+  for (const auto& rb : lay.row_blocks)
+    for (int p = rb.first_slot; p < rb.first_slot + rb.num_slots; ++p)
+      for (int q = rb.first_slot; q < rb.first_slot + rb.num_slots; ++q)
+        if (p != q) pairs.emplace_back(lay.slot_block[p], lay.slot_block[q]);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& [bi, bj] : pairs)
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) trip.emplace_back(6 * bi + i, 6 * bj + j, dense(6 * bi + i, 6 * bj + j));
+  Eigen::SparseMatrix<double> L(L0.rows(), L0.cols());
+  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  ldlt.analyzePattern(L);
+  for (auto _ : state) {
+    ldlt.factorize(L);
+    benchmark::ClobberMemory();
+  }
+  state.counters["nnz"] = static_cast<double>(L.nonZeros());
+}
+BENCHMARK(BM_StageEigenSimplicialLDLT)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

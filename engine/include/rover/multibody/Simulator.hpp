@@ -1,0 +1,155 @@
+#pragma once
+/// \file Simulator.hpp
+/// Numerical integration (Sections B.6-B.7): one Simulator couples a
+/// DynamicSystem, a formulation (Formulation.hpp) and an integrator.
+///
+///   ForwardEuler  v_(k+1) = v_k + h vdot_k,  q_(k+1) = q_k (+) h v_(k+1)        (B.33)
+///   Trapezoidal   v_(k+1) = v_k + h/2 (vdot_k + vdot_(k+1)),
+///                 q_(k+1) = q_k (+) h/2 (v_k + v_(k+1))                         (B.34)
+///   Newmark       v_(k+1) = v_k + h ((1 - g) vdot_k + g vdot_(k+1)),
+///                 q_(k+1) = q_k (+) (h v_k + h^2 ((1/2 - b) vdot_k + b vdot_(k+1)))
+/// (+) is DynamicSystem::integrate. For bodies the configuration update is the
+/// exponential map of the velocity-space increment, which keeps the Euler
+/// parameters unit and is second-order consistent with B.34 (the thesis's
+/// q_k + h/2 (N_k v_k + N_(k+1) v_(k+1)) differs at O(h^3) per step).
+/// Newmark with b = 1/4, g = 1/2 is the trapezoidal rule.
+///
+/// The implicit rules are solved as in Fig. B.2: a predictor, then corrector
+/// iterations (evaluate all terms and forces at the current
+/// iterate, solve the formulation, apply the rule) until
+///   ||q^(j+1) - q^(j)||_inf <= tolerance ||q^(j+1) - q_k||_inf + absolute_tolerance
+/// or max_iterations. The predictor of Fig. B.2 is forward Euler (B.33);
+/// the default instead evaluates the rule itself with the linearly
+/// extrapolated acceleration 2 vdot_k - vdot_(k-1), which starts the
+/// iterations O(h^3) instead of O(h^2) from their fixed point and saves about
+/// one corrector iteration per step. The converged step is the same.
+/// Hitting the cap is counted in stats() and reported once
+/// per run to the warning handler (stderr by default). Then, for the
+/// augmented Lagrangian, the mass-orthogonal projections of q and v.
+///
+/// Factorization reuse (ALF): the lead matrix L = M + A^T alpha A is
+/// assembled and factored at the predictor evaluation, but only every
+/// refactor_interval steps; in between (and for every corrector iteration,
+/// ALF iteration and projection) the frozen factorization is reused, a
+/// modified-Newton scheme that the residual-form ALF keeps exact. The
+/// formulation refreshes L on its own as soon as A or M has moved by more than
+/// FormulationOptions::refactor_threshold, so a slowly moving system factors
+/// rarely (the rover-like benchmark: once per 20 steps) and a fast one every
+/// step. Penalty and Unconstrained factor at every evaluation.
+///
+/// Inexact inner solves: inside the corrector loop the ALF iterations stop at
+/// inner_tolerance x the acceleration change of the previous corrector
+/// iteration; the tolerance tightens as the corrector converges.
+///
+/// After step(), terms() are those of the last corrector evaluation,
+/// acceleration() and lambda() its solution (stored as vdot_(k+1), lambda_(k+1),
+/// Section B.7). Stepping allocates nothing (Penalty, ALF, Unconstrained).
+
+#include <functional>
+#include <string>
+
+#include "rover/multibody/Formulation.hpp"
+
+namespace rover::mbd {
+
+enum class Integrator { ForwardEuler, Trapezoidal, Newmark };
+
+/// Starting point of the corrector iterations of the implicit rules.
+enum class Predictor {
+  Euler,        ///< Eq. (B.33), as in Fig. B.2
+  Extrapolated  ///< vdot_(k+1) ~ 2 vdot_k - vdot_(k-1) in the rule itself (default)
+};
+
+const char* toString(Integrator i);
+
+struct IntegratorOptions {
+  Integrator kind = Integrator::Trapezoidal;
+  double step = 1e-3;                 ///< h [s]
+  Predictor predictor = Predictor::Extrapolated;
+  int max_iterations = 10;            ///< corrector cap (p_int of Fig. B.2)
+  double tolerance = 1e-8;            ///< relative corrector tolerance (see file comment)
+  double absolute_tolerance = 1e-14;  ///< [units of q]
+  double beta = 0.25;                 ///< Newmark beta
+  double gamma = 0.5;                 ///< Newmark gamma
+  int refactor_interval = 20;         ///< ALF: at most this many steps between factorizations of L
+  bool refactor_each_iteration = false; ///< factor L at every corrector iteration (exact Newton-like)
+  bool project_each_iteration = false;  ///< project inside the corrector loop too (Fig. B.2)
+  /// ALF inside the corrector stops at this fraction of the previous
+  /// corrector iteration's acceleration change (0: always to full tolerance).
+  double inner_tolerance = 0.1;
+};
+
+/// Counters since the first initialize() of this Simulator.
+struct SimulatorStats {
+  long steps = 0;
+  long evaluations = 0;            ///< dynamics evaluations (forces included)
+  long factorizations = 0;         ///< lead-matrix factorizations
+  long corrector_iterations = 0;
+  long formulation_iterations = 0;
+  long corrector_cap_hits = 0;     ///< steps whose corrector did not converge
+  long formulation_cap_hits = 0;   ///< solves whose ALF/refinement did not converge
+  long projection_corrections = 0;
+  long safeguard_factorizations = 0;  ///< refactorizations of a frozen L that stopped contracting
+  int last_corrector_iterations = 0;
+  int last_formulation_iterations = 0;
+};
+
+class Simulator {
+ public:
+  Simulator(DynamicSystem& system, FormulationOptions formulation = {},
+            IntegratorOptions integrator = {});
+
+  /// Starts a run at s: projects it (ALF) and solves vdot, lambda there.
+  /// Called automatically by step() on the first step and whenever the
+  /// system's topology version changed (a constraint released or activated),
+  /// which also makes velocities consistent with newly active constraints.
+  void initialize(State& s);
+  /// Advances s by one step h.
+  void step(State& s);
+  /// Steps until s.t >= t_end - h/2, calling after_step(s) after each step.
+  void advance(State& s, double t_end, const std::function<void(const State&)>& after_step = {});
+
+  DynamicSystem& system() { return sys_; }
+  ForwardDynamics& formulation() { return fd_; }
+  const IntegratorOptions& integratorOptions() const { return iopt_; }
+  IntegratorOptions& integratorOptions() { return iopt_; }
+
+  /// Terms of the last dynamics evaluation (M, c, f_a, A, b, gamma, phi).
+  const Terms& terms() const { return terms_; }
+  /// vdot and lambda solved at the last dynamics evaluation.
+  const Eigen::VectorXd& acceleration() const { return acc_; }
+  const Eigen::VectorXd& lambda() const { return lam_; }
+  const SimulatorStats& stats() const { return stats_; }
+  /// Receives warnings (corrector or formulation iteration cap reached; once
+  /// per run each). Default: one line on stderr.
+  void setWarningHandler(std::function<void(const std::string&)> handler) {
+    warn_ = std::move(handler);
+  }
+
+ private:
+  DynamicSystem& sys_;
+  ForwardDynamics fd_;
+  IntegratorOptions iopt_;
+  Terms terms_;
+  Eigen::VectorXd acc_, lam_;      // at the current state
+  Eigen::VectorXd acc_prev_;       // vdot_(k-1), for the extrapolated predictor
+  bool have_prev_ = false;
+  Eigen::VectorXd acc1_, lam1_;    // corrector iterates
+  Eigen::VectorXd q1_, v1_, qn_, vn_, dx_, aprev_;
+  double last_accel_change_ = 0.0;
+  bool initialized_ = false;
+  std::uint64_t topo_ = 0;
+  long steps_since_factor_ = 0;
+  bool warned_corrector_ = false, warned_formulation_ = false;
+  SimulatorStats stats_;
+  std::function<void(const std::string&)> warn_;
+
+  void resize();
+  void evaluateAndSolve(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                        bool factor_now, Eigen::VectorXd& acc, Eigen::VectorXd& lam,
+                        double absolute_tolerance = 0.0);
+  void project(State& s);
+  void warnOnce(bool& flag, const std::string& message);
+};
+
+}  // namespace rover::mbd

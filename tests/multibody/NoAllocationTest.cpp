@@ -1,0 +1,151 @@
+// No heap allocation in the stepping path (Penalty, augmented Lagrangian and
+// Unconstrained formulations with every integrator). Pinocchio checks this
+// with Eigen's EIGEN_RUNTIME_NO_MALLOC; that macro only guards Eigen's own
+// allocations in code compiled with it, and only through eigen_assert, which
+// a Release build disables. Here the C allocator itself is interposed (the
+// test executable defines malloc & co. and forwards to glibc), so every
+// allocation -- Eigen, std::vector, std::function, operator new -- is
+// counted while a flag is set. Not built under AddressSanitizer, which owns
+// the allocator.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+
+#include "Models.hpp"
+#include "rover/multibody/Recorder.hpp"
+#include "rover/multibody/SyntheticModels.hpp"
+
+#if !defined(__SANITIZE_ADDRESS__)
+#define ROVER_COUNT_ALLOCATIONS 1
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t s) {
+  count();
+  return __libc_calloc(n, s);
+}
+void* realloc(void* p, std::size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t a, std::size_t n) {
+  count();
+  return __libc_memalign(a, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  count();
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** p, std::size_t a, std::size_t n) {
+  count();
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12;  // ENOMEM
+}
+}
+#endif
+
+using namespace rover::mbd;
+using namespace rover::mbd::testing;
+
+namespace {
+
+long allocationsDuring(const std::function<void()>& f) {
+#ifdef ROVER_COUNT_ALLOCATIONS
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+#else
+  f();
+  return 0;
+#endif
+}
+
+}  // namespace
+
+TEST(NoAllocation, TheCounterSeesAllocations) {
+#ifndef ROVER_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocator interposition disabled under AddressSanitizer";
+#else
+  const long n = allocationsDuring([] {
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(100);  // one Eigen allocation
+    std::vector<int> v(10);                          // one operator new
+    volatile double sink = x.sum() + v.size();
+    (void)sink;
+  });
+  EXPECT_GE(n, 2);
+#endif
+}
+
+TEST(NoAllocation, SteppingTheRoverLikeTreeDoesNotAllocate) {
+  for (Integrator i : {Integrator::Trapezoidal, Integrator::Newmark, Integrator::ForwardEuler}) {
+    SCOPED_TRACE(toString(i));
+    MultibodySystem sys;
+    buildRoverLikeTree(sys);
+    IntegratorOptions io;
+    io.kind = i;
+    Simulator sim(sys, FormulationOptions{}, io);
+    State s = sys.initialState();
+    sim.initialize(s);
+    for (int k = 0; k < 30; ++k) sim.step(s);
+    Recorder rec;
+    rec.addBodyChannels(sys, s, 0);
+    rec.addConstraintChannels(sys, sim, 5);
+    rec.reserve(300);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 0; k < 300; ++k) {
+                  sim.step(s);
+                  rec.sample(s.t);
+                }
+              }),
+              0);
+  }
+}
+
+TEST(NoAllocation, SteppingPenaltyAndUnconstrainedDoesNotAllocate) {
+  {
+    MultibodySystem sys;
+    buildChain(sys, 10);
+    FormulationOptions fo;
+    fo.kind = Formulation::Penalty;
+    Simulator sim(sys, fo, IntegratorOptions{});
+    State s = sys.initialState();
+    for (int k = 0; k < 10; ++k) sim.step(s);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 0; k < 200; ++k) sim.step(s);
+              }),
+              0);
+  }
+  {
+    MultibodySystem sys;
+    Body b;
+    b.name = "free";
+    sys.addBody(b, Vec3::Zero(), Mat3::Identity(), Vec3(1, 0, 0), Vec3(0, 1, 2));
+    sys.addForce(std::make_unique<Gravity>(Vec3(0, 0, -kG)));
+    sys.finalize();
+    FormulationOptions fo;
+    fo.kind = Formulation::Unconstrained;
+    Simulator sim(sys, fo, IntegratorOptions{});
+    State s = sys.initialState();
+    for (int k = 0; k < 10; ++k) sim.step(s);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 0; k < 200; ++k) sim.step(s);
+              }),
+              0);
+  }
+}
