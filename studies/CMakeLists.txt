@@ -1,1 +1,79 @@
 # studies: the study framework (framework/) and the predefined study executables.
+#
+# Adding a study = one source file: studies/<name>.cpp becomes the executable
+# <name> (a predefined study, listed by `studies`); studies/examples/<name>.cpp
+# becomes the executable <name> too (examples and test studies, not listed).
+# Re-run cmake after adding a file. Each study's object file registers the
+# study (ROVER_STUDY); main() comes from studies_main.
+if(NOT TARGET optimize)
+  return()
+endif()
+
+file(GLOB STUDIES_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/src/*.cpp)
+add_library(studies_framework STATIC ${STUDIES_FRAMEWORK_SOURCES})
+add_library(rover::studies ALIAS studies_framework)
+target_include_directories(studies_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/framework/include)
+target_link_libraries(studies_framework
+  PUBLIC optimize engine nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus rover_warnings)
+target_compile_definitions(studies_framework PRIVATE
+  ROVER_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  ROVER_STUDIES_HAVE_MPI=$<BOOL:${ROVER_HAVE_MPI}>)
+
+add_library(studies_main STATIC framework/main/StudyMain.cpp)
+target_link_libraries(studies_main PUBLIC studies_framework PRIVATE rover_warnings)
+
+# One object library per study (compiled once), linked into the study's own
+# executable, the index and the MPI runner.
+set(ROVER_PREDEFINED_STUDIES)
+set(ROVER_ALL_STUDIES)
+function(rover_add_study src)
+  get_filename_component(name ${src} NAME_WE)
+  add_library(study_${name} OBJECT ${src})
+  target_link_libraries(study_${name} PUBLIC studies_framework PRIVATE rover_warnings)
+  add_executable(${name} $<TARGET_OBJECTS:study_${name}>)
+  target_link_libraries(${name} PRIVATE studies_main studies_framework)
+endfunction()
+
+file(GLOB ROVER_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB ROVER_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
+foreach(src ${ROVER_STUDY_SOURCES})
+  rover_add_study(${src})
+  get_filename_component(name ${src} NAME_WE)
+  list(APPEND ROVER_PREDEFINED_STUDIES ${name})
+endforeach()
+foreach(src ${ROVER_EXAMPLE_SOURCES})
+  rover_add_study(${src})
+  get_filename_component(name ${src} NAME_WE)
+  list(APPEND ROVER_ALL_STUDIES ${name})
+endforeach()
+list(APPEND ROVER_ALL_STUDIES ${ROVER_PREDEFINED_STUDIES})
+
+# `studies`: the index of the predefined studies.
+add_executable(studies framework/main/IndexMain.cpp)
+target_link_libraries(studies PRIVATE studies_framework rover_warnings)
+foreach(name ${ROVER_PREDEFINED_STUDIES})
+  target_link_libraries(studies PRIVATE study_${name})
+endforeach()
+
+# `studies_mpi <study> ...`: any study over MPI ranks (Open MPI, optional).
+set(ROVER_STUDY_TARGETS studies ${ROVER_ALL_STUDIES})
+if(ROVER_HAVE_MPI)
+  add_executable(studies_mpi framework/main/MpiMain.cpp)
+  target_link_libraries(studies_mpi PRIVATE studies_framework MPI::MPI_CXX rover_warnings)
+  foreach(name ${ROVER_ALL_STUDIES})
+    target_link_libraries(studies_mpi PRIVATE study_${name})
+  endforeach()
+  list(APPEND ROVER_STUDY_TARGETS studies_mpi)
+endif()
+
+# The studies test suite (tests/studies, defined after this directory) runs
+# these executables: build them with it.
+set_property(GLOBAL PROPERTY ROVER_STUDY_TARGETS ${ROVER_STUDY_TARGETS})
+function(rover_studies_test_dependencies)
+  get_property(targets GLOBAL PROPERTY ROVER_STUDY_TARGETS)
+  if(TARGET studies_tests)
+    add_dependencies(studies_tests ${targets})
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL rover_studies_test_dependencies)

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "rover/core/CommandLine.hpp"
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/core/Main.hpp"
@@ -40,13 +41,7 @@ int main(int argc, char** argv) {
     app.add_option("--model", model_name, "normal stress: wong-reece (rear region, default) or literal (Eq. 3.11)");
     app.add_option("--grouser", grouser, "grouser height added to the radius [m] (default 0)");
     app.add_option("--out", out_file, "output CSV (default stdout)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw InputError(std::string(e.what()) + " (see --help)");
-    }
+    if (auto status = parseCommandLine(app, argc, argv)) return *status;
 
     if (!(radius > 0.0)) throw InputError("--radius: must be positive");
     if (!(width > 0.0)) throw InputError("--width: must be positive");

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "rover/core/CommandLine.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/core/Main.hpp"
 #include "rover/identify/FitReport.hpp"
@@ -55,13 +56,7 @@ int main(int argc, char** argv) {
     app.add_option("--max-iterations", max_iterations, "Levenberg-Marquardt iterations per start (default 200)");
     app.add_option("--threads", threads, "threads for residual evaluation (default 1)");
     app.add_flag("--quiet", quiet, "print nothing on success");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw InputError(std::string(e.what()) + " (see --help)");
-    }
+    if (auto status = parseCommandLine(app, argc, argv)) return *status;
 
     // Validate every input before writing anything.
     FitOptions options;

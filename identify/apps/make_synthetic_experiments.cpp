@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <sstream>
 
+#include "rover/core/CommandLine.hpp"
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/core/Main.hpp"
@@ -42,13 +43,7 @@ int main(int argc, char** argv) {
     app.add_option("--sinkage-noise", sinkage_sd, "standard deviation of the sinkage noise [m] (default 0.001)");
     app.add_flag("--no-sinkage", no_sinkage, "omit the sinkage_m column");
     app.add_option("--seed", seed, "seed of the noise (default 1)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw InputError(std::string(e.what()) + " (see --help)");
-    }
+    if (auto status = parseCommandLine(app, argc, argv)) return *status;
     if (!(radius > 0.0)) throw InputError("--radius: must be positive");
     if (!(width > 0.0)) throw InputError("--width: must be positive");
     if (!(dbp_sd >= 0.0)) throw InputError("--dbp-noise: must be non-negative");

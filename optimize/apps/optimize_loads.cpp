@@ -1,0 +1,63 @@
+// optimize_loads: the normal-load distribution that maximizes a rover's total
+// drawbar pull (thesis Section 4.12.1.1, Eq. 4.11) for F_D-vs-F_n curves the
+// user brings, as polynomials in a CSV file (format: CurveFile.hpp).
+//
+//   optimize_loads --curves FILE --total-load W [--solver ipopt|nlopt|kkt]
+//
+// Prints wheel,normal_load_N,drawbar_pull_N per wheel and a summary comment
+// line. Exit status: 0 solved; 2 bad input (unreadable or malformed file,
+// infeasible problem, kkt on non-quadratic curves); 1 the solver failed.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "rover/core/CommandLine.hpp"
+#include "rover/core/Csv.hpp"
+#include "rover/core/Error.hpp"
+#include "rover/core/Main.hpp"
+#include "rover/optimize/loads/CurveFile.hpp"
+#include "rover/optimize/loads/IpoptLoadSolver.hpp"
+#include "rover/optimize/loads/NloptLoadSolver.hpp"
+#include "rover/optimize/loads/QuadraticKkt.hpp"
+
+using namespace rover;
+
+int main(int argc, char** argv) {
+  return runMain("optimize_loads", [&]() -> int {
+    std::string curves, solver = "ipopt";
+    double total_load = 0.0;
+    CLI::App app{
+        "Normal loads that maximize the total drawbar pull sum_i m_i F_Di(F_ni) subject to sum_i m_i F_ni = W, "
+        "F_Di >= 0 and the per-wheel load bounds (thesis Eq. 4.11)",
+        "optimize_loads"};
+    app.add_option("--curves", curves,
+                   "CSV with header wheel,multiplicity,c0,c1,c2,...[,min_load_N,max_load_N]: "
+                   "F_D = c0 + c1 F_n + c2 F_n^2 + ... [N] per wheel")
+        ->required()
+        ->type_name("FILE");
+    app.add_option("--total-load", total_load, "total load W carried by all the wheels (with multiplicity) [N]")
+        ->required()
+        ->type_name("W");
+    app.add_option("--solver", solver, "ipopt (default), nlopt (SLSQP) or kkt (exact, concave quadratics only)")
+        ->check(CLI::IsMember({"ipopt", "nlopt", "kkt"}));
+    app.footer(
+        "Output: wheel,normal_load_N,drawbar_pull_N (F_D of one wheel), then '# total_drawbar_pull_N=... "
+        "nfd_N=... uniform_total_drawbar_pull_N=... status=... nfd_form=population nfd_sample_N=... solver=...'. "
+        "Totals count every wheel; nfd_N is Eq. (4.2), population form, over all wheels. Exit status 0 solved, "
+        "2 bad input or infeasible problem, 1 solver failure.");
+    if (auto status = parseCommandLine(app, argc, argv)) return *status;
+    if (!std::isfinite(total_load) || total_load <= 0.0)
+      throw InputError("--total-load: must be a positive number of newtons, got " + formatNumber(total_load));
+
+    opt::LoadProblem problem{opt::readCurveFile(curves), total_load};
+    opt::LoadSolution s;
+    if (solver == "ipopt") s = opt::maximizeWithIpopt(problem);
+    else if (solver == "nlopt") s = opt::maximizeWithNlopt(problem);
+    else s = opt::solveQuadraticKkt(problem);
+    std::ostringstream out;  // printed only once everything has succeeded
+    opt::writeLoadSolutionCsv(out, problem, s);
+    std::cout << out.str();
+    return 0;
+  });
+}
