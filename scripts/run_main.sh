@@ -1,22 +1,65 @@
 #!/usr/bin/env bash
 # README command 1: set up, build (Release) and run the headline studies on the
 # shipped default data, writing under results/ and printing a short summary.
+# About half a minute on two cores once built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh >/dev/null
 BIN=build/release/bin
-mkdir -p results/single_wheel
+OUT=results
+mkdir -p "$OUT"
 
-echo "== Single-wheel test bed (Section 4.3.1): RCP wheel r = 0.175 m, b = 0.15 m, Wong-Reece rear region"
+section() { printf '\n== %s\n' "$1"; }
+# Runs a study quietly and keeps its own summary lines (printed by the study).
+study() { "$BIN/$1" --out "$OUT/$1" "${@:2}"; }
+
+section "Single-wheel test bed (Section 4.3.1): RCP wheel r = 0.175 m, b = 0.15 m, Wong-Reece rear region"
+mkdir -p "$OUT/single_wheel"
 for soil in A B; do
-  $BIN/single_wheel --soil data/soils/$soil.toml --radius 0.175 --width 0.15 \
+  "$BIN/single_wheel" --soil "data/soils/$soil.toml" --radius 0.175 --width 0.15 \
     --slip 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9 --load 50,100,150,200,250,300,350,400,450,500,550,600 \
-    --out results/single_wheel/$soil.csv
+    --out "$OUT/single_wheel/$soil.csv"
   awk -F, -v soil=$soil 'NR > 1 {
       if ($2 == 0.5 && $3 == 300) { fd = $6; z = $4 }
       if ($6 > best) { best = $6; bs = $2; bl = $3 } }
-    END { printf "   soil %s: F_D = %.1f N, sinkage %.1f mm at 300 N / 50%% slip; largest F_D %.1f N (slip %s, load %s N)\n",
-          soil, fd, 1000 * z, best, bs, bl }' results/single_wheel/$soil.csv
+    END { printf "   soil %s: F_D = %.1f N and sinkage %.1f mm at 300 N / 50%% slip; largest F_D %.1f N (slip %s, %s N)\n",
+          soil, fd, 1000 * z, best, bs, bl }' "$OUT/single_wheel/$soil.csv"
 done
-echo "   curves: results/single_wheel/{A,B}.csv"
+
+section "F_D vs F_n curves, soils A and B (Figs. 4.3, 4.4)"
+study fd_vs_fn --quiet
+echo "   plots: $OUT/fd_vs_fn/fd_vs_fn_A.png, fd_vs_fn_B.png"
+
+section "Multipass effect on a single wheel, dynamic test bed (Fig. 4.47)"
+study multipass_fig447 --quiet
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+  $col["slip"] == 0.5 { printf "   %-20s F_D = %6.1f N, sinkage %.1f mm at 50%% slip (quasi-static: %.1f N)\n",
+    $col["case"], $col["drawbar_pull_N"], 1000 * $col["sinkage_m"], $col["quasi_static_drawbar_pull_N"] }' \
+  "$OUT/multipass_fig447/results.csv"
+
+section "Optimum load distribution with multipass (Section 4.12, Tables 4.12-4.13, Figs. 4.48-4.49)"
+study multipass_optimum 2>/dev/null | grep -v "points (" | sed "s/^/   /" || true
+
+section "Soil identification from drawbar-pull data (Appendix A; synthetic data from Table A.1)"
+"$BIN/identify_soil" --csv data/experiments/synthetic_tableA1_rcp.csv --prior data/soils/B.toml \
+  --fit k_phi,K --out "$OUT/identify_soil" | sed 's/^/   /'
+
+section "Observative vs predictive models (Chapter 3): Spearman rank correlation per soil"
+for s in alpha_sweep radius_sweep com_sweep; do
+  study $s --quiet
+  awk -F, -v s=$s 'NR > 1 { key = $2; n[key]++; if (!(key in lo) || $6 < lo[key]) lo[key] = $6; if (!(key in hi) || $6 > hi[key]) hi[key] = $6 }
+    END { for (k in n) printf "   %-13s %-45s %6.3f .. %6.3f over %d soils\n", s, k, lo[k], hi[k], n[k] }' \
+    "$OUT/$s/trend_agreement.csv" | sort
+done
+study juno_configurations --quiet
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+  NR == 2 { printf "   Juno (Section 3.5): front-rear normal-force difference A %.1f N, B %.1f N: the observative model ranks %s\n",
+    $col["normal_difference_A_N"], $col["normal_difference_B_N"], $col["observative_ranks_B_above_A"] == 1 ? "B above A (as measured: ~290 vs ~340 N)" : "A above B" }
+  { total++; b += $col["predictive_ranks_B_above_A"] }
+  END { printf "   predictive drawbar pull ranks B above A in %d of %d (soil, slip) cases\n", b, total }' \
+  "$OUT/juno_configurations/ranking.csv"
+for s in alpha_optimum com_optimum; do study $s --quiet; done
+echo "   NLopt optima: $OUT/alpha_optimum/results.csv, $OUT/com_optimum/results.csv"
+
+printf '\nAll results under %s/ (results.csv, meta.json and plots per study).\n' "$OUT"

@@ -380,7 +380,7 @@ struct MultipassOptimum : study::Study {
     writeFileAtomic(r.dir() / "curves.csv", curves_csv.str());
     writeFileAtomic(r.dir() / "fits.csv", fits_csv.str());
     writeFileAtomic(r.dir() / "nfd_family.csv", family_csv.str());
-    std::cout << summary.str() << std::flush;
+    if (!r.quiet()) std::cout << summary.str() << std::flush;
   }
 };
 

@@ -141,12 +141,11 @@ std::string firstFailure(const std::vector<opt::PointResult>& rows, std::size_t 
 std::vector<std::string> report(const Study& study, const Prepared& p, bool quiet) {
   const CsvTable table = CsvTable::read(p.dir / "results.csv");
   const bool gnuplot = !gnuplotProgram().empty();
-  Report r(p.params, table, p.dir, gnuplot);
+  Report r(p.params, table, p.dir, gnuplot, quiet);
   study.report(r);
   if (!gnuplot && !r.plots().empty())
     std::cerr << study.info().name << ": warning: gnuplot not found; wrote the plot data and scripts (.dat, .gp) "
               << "but no images (apt-get install gnuplot-nox)\n";
-  (void)quiet;
   return r.plots();
 }
 

@@ -67,12 +67,15 @@ std::vector<PlotSeries> curves(const CsvTable& results, const CurveSelection& se
 /// failed points included: filter on the status column) and where to write.
 class Report {
  public:
-  Report(const Parameters& params, const CsvTable& results, std::filesystem::path dir, bool plots_available)
-      : params_(params), results_(results), dir_(std::move(dir)), plots_available_(plots_available) {}
+  Report(const Parameters& params, const CsvTable& results, std::filesystem::path dir, bool plots_available,
+         bool quiet = false)
+      : params_(params), results_(results), dir_(std::move(dir)), plots_available_(plots_available), quiet_(quiet) {}
 
   const Parameters& params() const { return params_; }
   const CsvTable& results() const { return results_; }
   const std::filesystem::path& dir() const { return dir_; }
+  /// True under --quiet: a study prints no summary of its own then.
+  bool quiet() const { return quiet_; }
   /// Writes <dir>/<name>.{dat,gp} and, when gnuplot is installed, .png and
   /// .svg (rover::writePlot). The one missing-gnuplot warning is the
   /// framework's, not repeated per plot.
@@ -89,6 +92,7 @@ class Report {
   const CsvTable& results_;
   std::filesystem::path dir_;
   bool plots_available_;
+  bool quiet_;
   std::vector<std::string> plots_;
 };
 
