@@ -13,12 +13,17 @@
 
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/TorqueSplitOptimizer.hpp"
-#include "rover/rovers/PlanarRoverFile.hpp"
 #include "rover/studies/Study.hpp"
+#include "rover/studies/chapter3/Chapter3Study.hpp"
 
 using namespace rover;
+namespace ch3 = rover::study::chapter3;
 
 namespace {
+
+// Columns of the check against the fine sweep of alpha.
+const ch3::SweepCheckNames kCheck = {"alpha_opt",          "virtual_friction_opt", "alpha_grid",
+                                     "virtual_friction_grid", "grid_step_ln_alpha", "ln_alpha_difference"};
 
 struct AlphaOptimum : study::Study {
   study::StudyInfo info() const override {
@@ -45,44 +50,37 @@ struct AlphaOptimum : study::Study {
   study::Plan plan(const study::Parameters& p) const override {
     study::Plan plan;
     std::map<std::string, rovers::PlanarRoverParameters> rovers_by_name;
-    for (const auto& name : p.texts("rovers")) {
-      const auto path = study::dataFile("rovers", name, ".toml");
-      if (rovers_by_name.count(name)) throw InputError("parameter 'rovers': '" + name + "' is given twice");
-      rovers_by_name.emplace(name, rovers::loadRover(path).rover());
-      plan.inputs.push_back(path);
-    }
+    for (const auto& [name, d] : ch3::loadRovers(p, plan.inputs)) rovers_by_name.emplace(name, d.rover());
     for (double a : p.numbers("accelerations"))
       if (a == 0.0) throw InputError("parameter 'accelerations': 0 has no optimum (no traction is needed)");
     const opt::TorqueSplitOptions o = options(p);
     const int grid = static_cast<int>(p.integer("grid_points"));
     plan.sweep = opt::Sweep::grid({opt::texts("rover", p.texts("rovers")),
                                    opt::numbers("acceleration_m_s2", p.numbers("accelerations"))});
-    plan.outputs = {"alpha_opt", "virtual_friction_opt", "alpha_grid", "virtual_friction_grid", "grid_step_ln_alpha",
-                    "ln_alpha_difference", "within_resolution", "alpha_closed_form", "closed_form_relative_error",
-                    "alpha_load_ratio", "lambda_u1_N", "lambda_u2_N", "lambda_v1_N", "lambda_v2_N", "evaluations"};
+    plan.outputs = ch3::sweepCheckColumns(kCheck);
+    for (const char* c : {"alpha_closed_form", "closed_form_relative_error", "alpha_load_ratio", "lambda_u1_N",
+                          "lambda_u2_N", "lambda_v1_N", "lambda_v2_N", "evaluations"})
+      plan.outputs.push_back(c);
     plan.evaluate = [rovers_by_name, o, grid](const opt::Point& x) -> opt::Outputs {
       const rovers::PlanarRoverParameters& rover = rovers_by_name.at(x.text("rover"));
       const double a = x.number("acceleration_m_s2");
       const opt::TorqueSplitOptimum best = opt::minimizeVirtualFriction(rover, a, o);
       const opt::TorqueSplitGridBest g = opt::sweepVirtualFriction(rover, a, o, grid);
       const double cf = opt::equalFrictionAlpha(rover, a);
+      // The grid is even in ln alpha: compare there.
       const double dln = std::abs(std::log(best.alpha) - std::log(g.alpha));
       const auto& r = best.reactions;
-      return {{"alpha_opt", best.alpha},
-              {"virtual_friction_opt", best.virtual_friction},
-              {"alpha_grid", g.alpha},
-              {"virtual_friction_grid", g.virtual_friction},
-              {"grid_step_ln_alpha", g.spacing},
-              {"ln_alpha_difference", dln},
-              {"within_resolution", dln <= g.spacing ? 1.0 : 0.0},
-              {"alpha_closed_form", cf},
-              {"closed_form_relative_error", std::abs(best.alpha - cf) / cf},
-              {"alpha_load_ratio", r.normal[1] / r.normal[0]},
-              {"lambda_u1_N", r.tangential[0]},
-              {"lambda_u2_N", r.tangential[1]},
-              {"lambda_v1_N", r.normal[0]},
-              {"lambda_v2_N", r.normal[1]},
-              {"evaluations", static_cast<double>(best.evaluations)}};
+      opt::Outputs out = ch3::sweepCheckOutputs(
+          kCheck, {best.alpha, best.virtual_friction, g.alpha, g.virtual_friction, g.spacing, dln});
+      out.insert(out.end(), {{"alpha_closed_form", cf},
+                             {"closed_form_relative_error", std::abs(best.alpha - cf) / cf},
+                             {"alpha_load_ratio", r.normal[1] / r.normal[0]},
+                             {"lambda_u1_N", r.tangential[0]},
+                             {"lambda_u2_N", r.tangential[1]},
+                             {"lambda_v1_N", r.normal[0]},
+                             {"lambda_v2_N", r.normal[1]},
+                             {"evaluations", static_cast<double>(best.evaluations)}});
+      return out;
     };
     return plan;
   }
@@ -94,7 +92,7 @@ struct AlphaOptimum : study::Study {
     const std::size_t status = t.column("status"), rc = t.column("rover"), al = t.column("alpha_opt"),
                       mu = t.column("virtual_friction_opt");
     for (const auto& name : p.texts("rovers")) {
-      const rovers::PlanarRoverParameters rover = rovers::loadRover(study::dataFile("rovers", name, ".toml")).rover();
+      const rovers::PlanarRoverParameters rover = ch3::loadRoverParameters(name);
       PlotSpec s;
       s.title = "Virtual friction vs alpha (observative), " + rover.name + "; points: NLopt optima";
       s.xlabel = "Torque ratio alpha = T_2/T_1 [-]";

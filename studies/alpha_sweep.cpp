@@ -16,19 +16,13 @@
 // 0.5 / x 2 (k_c/b is ~1 % of k_phi for Table 3.1, so k_c must change a lot
 // to matter), the run ends at 12 s (the ramp-down does not enter the averages).
 #include <algorithm>
-#include <cmath>
-#include <map>
-#include <sstream>
 
-#include "rover/core/AtomicFile.hpp"
-#include "rover/core/Error.hpp"
 #include "rover/optimize/design/ModelComparison.hpp"
-#include "rover/optimize/design/TrendAgreement.hpp"
-#include "rover/rovers/PlanarRoverFile.hpp"
 #include "rover/studies/Study.hpp"
-#include "rover/terramechanics/SoilFile.hpp"
+#include "rover/studies/chapter3/Chapter3Study.hpp"
 
 using namespace rover;
+namespace ch3 = rover::study::chapter3;
 
 namespace {
 
@@ -41,79 +35,40 @@ struct AlphaSweep : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addText("rover", "small_rover", "-", "rover file: name in data/rovers/ or path");
-    p.addText("soil", "table3_1", "-", "base soil: name in data/soils/ or path (Table 3.1)");
-    p.addNumbers("kc_factors", {1, 20, 1, 1, 20}, "-", "k_c factors of the soil variants (paired with kphi_factors)")
-        .above(0);
-    p.addNumbers("kphi_factors", {1, 1, 0.5, 2, 0.5}, "-", "k_phi factors of the soil variants").above(0);
+    ch3::declareSoilVariants(p, "base soil: name in data/soils/ or path (Table 3.1)");
     p.addNumbers("alphas", {0.25, 0.315, 0.397, 0.5, 0.63, 0.794, 1, 1.26, 1.587, 2, 2.52, 3.175, 4}, "-",
                  "torque ratios alpha = T_2/T_1, Eq. (3.43)")
         .above(0);
-    p.addNumber("torque_peak", 11.0, "N m", "total torque T of the trapezoid (Section 3.4.3)").above(0);
-    p.addNumbers("torque_times", {1, 2, 12, 13}, "s", "trapezoid: start, end of rise, end of hold, end of fall")
-        .atLeast(0);
-    p.addNumbers("window", {2.5, 12}, "s", "averaging window (Section 3.4.3)").atLeast(0);
-    p.addNumber("step", 1e-3, "s", "nominal time step").above(0).atMost(0.01);
-  }
-
-  static rovers::TorqueRunOptions runOptions(const study::Parameters& p) {
-    const auto& tt = p.numbers("torque_times");
-    const auto& w = p.numbers("window");
-    if (tt.size() != 4 || !(tt[0] < tt[1] && tt[1] <= tt[2] && tt[2] < tt[3]))
-      throw InputError("parameter 'torque_times': need 4 increasing times (start, rise end, hold end, fall end)");
-    if (w.size() != 2 || !(w[0] < w[1]) || w[1] > tt[3])
-      throw InputError("parameter 'window': need [start, end] with start < end <= the end of the torque");
-    rovers::TorqueRunOptions o;
-    o.torque = {p.number("torque_peak"), tt[0], tt[1], tt[2], tt[3]};
-    o.window_start = w[0];
-    o.window_end = w[1];
-    o.t_end = w[1];
-    o.step = p.number("step");
-    o.min_step = std::min(o.min_step, o.step);
-    return o;
+    ch3::declareTorqueRun(p);
   }
 
   study::Plan plan(const study::Parameters& p) const override {
-    const auto rover_path = study::dataFile("rovers", p.text("rover"), ".toml");
-    const auto soil_path = study::dataFile("soils", p.text("soil"), ".toml");
-    const rovers::RoverDescription rover = rovers::loadRover(rover_path);
-    const auto variants = opt::soilVariants(terra::loadSoil(soil_path), std::filesystem::path(p.text("soil")).stem().string(),
-                                            p.numbers("kc_factors"), p.numbers("kphi_factors"));
-    const rovers::TorqueRunOptions base = runOptions(p);
-    std::map<std::string, rovers::SoilContact> contacts;
-    std::vector<std::string> labels;
-    for (const auto& v : variants) {
-      contacts.emplace(v.label, rover.contact(v.soil));
-      labels.push_back(v.label);
-    }
+    const ch3::RoverOnSoils setup = ch3::loadRoverOnSoils(p);
+    const rovers::TorqueRunOptions base = ch3::torqueRunOptions(p);
     study::Plan plan;
-    plan.inputs = {rover_path, soil_path};
-    plan.sweep = opt::Sweep::grid({opt::texts("soil", labels), opt::numbers("alpha", p.numbers("alphas"))});
+    plan.inputs = setup.inputs();
+    plan.sweep = opt::Sweep::grid({setup.soilDimension(), opt::numbers("alpha", p.numbers("alphas"))});
     plan.outputs = opt::torqueComparisonColumns();
-    const rovers::PlanarRoverParameters params = rover.rover();
-    plan.evaluate = [contacts, base, params](const opt::Point& x) {
+    const rovers::PlanarRoverParameters params = setup.rover.rover();
+    plan.evaluate = [setup, base, params](const opt::Point& x) {
       rovers::TorqueRunOptions o = base;
       o.alpha = x.number("alpha");
-      return opt::torqueComparisonOutputs(opt::compareTorqueDriven(params, contacts.at(x.text("soil")), o));
+      return opt::torqueComparisonOutputs(opt::compareTorqueDriven(params, setup.contact(x), o));
     };
     return plan;
   }
 
   void report(study::Report& r) const override {
-    const CsvTable& t = r.results();
-    const std::vector<std::string> soils = opt::groupsOf(t, "soil");
+    const ch3::SoilCurves series(r.results(), "alpha");
+    const std::vector<std::string>& soils = series.soils();
     if (soils.empty()) return;
     const std::string& base = soils.front();
-    auto series = [&](const std::string& soil, const std::string& y, std::string title, int dash) {
-      const opt::XY xy = opt::seriesOf(t, "soil", soil, "alpha", y);
-      PlotSeries s{std::move(title), xy.x, xy.y};
-      s.dash = dash;
-      return s;
-    };
     const std::vector<std::string> logx = {"set logscale x 2", "set xzeroaxis lt -1"};
+    const std::string xlabel = "Torque ratio alpha = T_2/T_1 [-]";
     {
       PlotSpec s;
       s.title = "Fig. 3.3a: net tangential force vs alpha, soil " + base;
-      s.xlabel = "Torque ratio alpha = T_2/T_1 [-]";
+      s.xlabel = xlabel;
       s.ylabel = "Tangential force [N]";
       s.series = {series(base, "F_u1_N", "front F_u1 (predictive)", 1), series(base, "F_u2_N", "rear F_u2 (predictive)", 1),
                   series(base, "lambda_u1_N", "front lambda_u1 (observative)", 2),
@@ -124,29 +79,23 @@ struct AlphaSweep : study::Study {
     {
       PlotSpec s;
       s.title = "Fig. 3.3b: slip vs alpha (predictive), soil " + base;
-      s.xlabel = "Torque ratio alpha = T_2/T_1 [-]";
+      s.xlabel = xlabel;
       s.ylabel = "Slip i [-]";
       s.series = {series(base, "slip1", "front wheel", 1), series(base, "slip2", "rear wheel", 1)};
       s.extra = logx;
       r.plot("fig3_3b_slip", s);
     }
     for (int wheel = 1; wheel <= 2; ++wheel) {
-      const std::string w = std::to_string(wheel);
-      PlotSpec s;
-      s.title = std::string("Fig. 3.4: ") + (wheel == 1 ? "front" : "rear") + " tangential force vs alpha, all soils";
-      s.xlabel = "Torque ratio alpha = T_2/T_1 [-]";
-      s.ylabel = "Tangential force [N]";
-      for (const auto& soil : soils) s.series.push_back(series(soil, "F_u" + w + "_N", "F_u" + w + " " + soil, 1));
-      for (const auto& soil : soils)
-        s.series.push_back(series(soil, "lambda_u" + w + "_N", "lambda_u" + w + " " + soil, 2));
-      s.series.push_back(series(base, "lambda_u" + w + "_torque_N", "lambda_u" + w + " at the applied torque (Eq. 3.14)", 3));
+      const std::string name = ch3::wheelName(wheel);
+      PlotSpec s = ch3::tangentialForcePlot(series, wheel, "Fig. 3.4: " + name + " tangential force vs alpha, all soils",
+                                            xlabel);
       s.extra = logx;
-      r.plot("fig3_4_" + std::string(wheel == 1 ? "front" : "rear"), s);
+      r.plot("fig3_4_" + name, s);
     }
     {
       PlotSpec s;
       s.title = "Normal forces vs alpha (Section 3.4.3), all soils";
-      s.xlabel = "Torque ratio alpha = T_2/T_1 [-]";
+      s.xlabel = xlabel;
       s.ylabel = "Normal force [N]";
       for (const auto& soil : soils) {
         s.series.push_back(series(soil, "F_v1_N", "F_v1 " + soil, 1));
@@ -159,32 +108,21 @@ struct AlphaSweep : study::Study {
       s.legend_position = "outside right";
       r.plot("normal_forces", s);
     }
-    const auto trend = opt::trendAgreement(
-        t, "soil",
-        {{"front tangential", "lambda_u1_N", "F_u1_N"},
-         {"rear tangential", "lambda_u2_N", "F_u2_N"},
-         {"front slip", "lambda_u1_N", "slip1"},
-         {"rear slip", "lambda_u2_N", "slip2"},
-         {"front tangential (Eq. 3.14)", "lambda_u1_torque_N", "F_u1_N"},
-         {"rear tangential (Eq. 3.14)", "lambda_u2_torque_N", "F_u2_N"},
-         {"front slip (Eq. 3.14)", "lambda_u1_torque_N", "slip1"},
-         {"rear slip (Eq. 3.14)", "lambda_u2_torque_N", "slip2"}});
-    writeFileAtomic(r.dir() / "trend_agreement.csv", opt::trendAgreementCsv(trend, "soil"));
+    ch3::writeTrendAgreement(r, ch3::torqueTrendPairs());
     // Key numbers per soil.
-    std::ostringstream k;
-    writeCsvRow(k, {"soil", "quantity", "value"});
     auto spread = [&](const std::string& soil, const std::string& col) {
-      const opt::XY xy = opt::seriesOf(t, "soil", soil, "alpha", col);
+      const opt::XY xy = series.xy(soil, col);
       const auto [lo, hi] = std::minmax_element(xy.y.begin(), xy.y.end());
       return (*hi - *lo) / (0.5 * (*hi + *lo));
     };
     auto diffCrossing = [&](const std::string& soil, const std::string& a, const std::string& b) {
-      opt::XY xa = opt::seriesOf(t, "soil", soil, "alpha", a), xb = opt::seriesOf(t, "soil", soil, "alpha", b);
+      opt::XY xa = series.xy(soil, a), xb = series.xy(soil, b);
       for (std::size_t i = 0; i < xa.y.size(); ++i) xa.y[i] -= xb.y[i];
       return opt::zeroCrossing(xa, true);
     };
+    ch3::KeyNumbers k;
     for (const auto& soil : soils) {
-      auto row = [&](const std::string& q, double v) { writeCsvRow(k, {csvField(soil), csvField(q), formatNumber(v)}); };
+      auto row = [&](const std::string& q, double v) { k.add(soil, q, v); };
       row("relative spread of F_v1 over alpha (predictive)", spread(soil, "F_v1_N"));
       row("relative spread of F_v2 over alpha (predictive)", spread(soil, "F_v2_N"));
       row("relative spread of lambda_v1 over alpha (observative at the predictive acceleration)",
@@ -193,15 +131,15 @@ struct AlphaSweep : study::Study {
       row("alpha where F_u1 = F_u2 (predictive)", diffCrossing(soil, "F_u1_N", "F_u2_N"));
       row("alpha where lambda_u1 = lambda_u2 (observative)", diffCrossing(soil, "lambda_u1_N", "lambda_u2_N"));
       row("alpha where slip1 = slip2 (predictive)", diffCrossing(soil, "slip1", "slip2"));
-      const opt::XY e = opt::seriesOf(t, "soil", soil, "alpha", "closed_form_error_N");
+      const opt::XY e = series.xy(soil, "closed_form_error_N");
       row("largest |Eq. 3.19 - closed form| [N]", e.y.empty() ? 0.0 : *std::max_element(e.y.begin(), e.y.end()));
-      opt::XY sa = opt::seriesOf(t, "soil", soil, "alpha", "acceleration_std_m_s2");
-      const opt::XY ac = opt::seriesOf(t, "soil", soil, "alpha", "acceleration_m_s2");
+      const opt::XY sa = series.xy(soil, "acceleration_std_m_s2");
+      const opt::XY ac = series.xy(soil, "acceleration_m_s2");
       double worst = 0.0;
       for (std::size_t i = 0; i < sa.y.size(); ++i) worst = std::max(worst, sa.y[i] / ac.y[i]);
       row("largest std/mean of the acceleration over the window", worst);
     }
-    writeFileAtomic(r.dir() / "key_numbers.csv", k.str());
+    k.write(r);
   }
 };
 

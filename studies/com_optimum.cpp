@@ -11,14 +11,19 @@
 #include <filesystem>
 #include <map>
 
-#include "rover/core/Error.hpp"
 #include "rover/optimize/design/CentreOfMassOptimizer.hpp"
 #include "rover/rovers/ObservativeModel.hpp"
 #include "rover/studies/Study.hpp"
+#include "rover/studies/chapter3/Chapter3Study.hpp"
 
 using namespace rover;
+namespace ch3 = rover::study::chapter3;
 
 namespace {
+
+// Columns of the check against the fine sweep of the variable.
+const ch3::SweepCheckNames kCheck = {"value_opt_m", "normal_difference_opt_N", "value_grid_m",
+                                     "normal_difference_grid_N", "grid_step_m", "difference_to_grid_m"};
 
 struct ComOptimum : study::Study {
   study::StudyInfo info() const override {
@@ -35,23 +40,19 @@ struct ComOptimum : study::Study {
 
   study::Plan plan(const study::Parameters& p) const override {
     study::Plan plan;
-    std::map<std::string, rovers::RoverDescription> rovers_by_name;
+    const std::map<std::string, rovers::RoverDescription> rovers_by_name = ch3::loadRovers(p, plan.inputs);
     std::vector<std::vector<opt::Value>> points;
     for (const auto& name : p.texts("rovers")) {
-      const auto path = study::dataFile("rovers", name, ".toml");
-      if (rovers_by_name.count(name)) throw InputError("parameter 'rovers': '" + name + "' is given twice");
-      const rovers::RoverDescription d = rovers::loadRover(path);
-      rovers_by_name.emplace(name, d);
-      plan.inputs.push_back(path);
       std::vector<std::string> variables = {"offset"};
-      if (d.payload.mass > 0.0) variables.push_back("payload");
+      if (rovers_by_name.at(name).payload.mass > 0.0) variables.push_back("payload");
       for (const auto& v : variables)
         for (double a : p.numbers("accelerations")) points.push_back({name, v, a});
     }
     plan.sweep = opt::Sweep::list({"rover", "variable", "acceleration_m_s2"}, points);
-    plan.outputs = {"value_opt_m", "normal_difference_opt_N", "value_grid_m", "normal_difference_grid_N",
-                    "grid_step_m", "difference_to_grid_m", "within_resolution", "value_closed_form_m",
-                    "closed_form_error_m", "offset_opt_m", "lambda_v1_N", "lambda_v2_N", "evaluations"};
+    plan.outputs = ch3::sweepCheckColumns(kCheck);
+    for (const char* c : {"value_closed_form_m", "closed_form_error_m", "offset_opt_m", "lambda_v1_N", "lambda_v2_N",
+                          "evaluations"})
+      plan.outputs.push_back(c);
     const int grid = static_cast<int>(p.integer("grid_points"));
     plan.evaluate = [rovers_by_name, grid](const opt::Point& x) -> opt::Outputs {
       const rovers::RoverDescription& d = rovers_by_name.at(x.text("rover"));
@@ -69,20 +70,15 @@ struct ComOptimum : study::Study {
                             ? dstar
                             : (dstar - d.base.centreOfMassOffset()) * m / d.payload.mass;
       const rovers::ObservativeReactions r = rovers::observativeReactions(best.rover, 1.0, a);
-      const double diff = std::abs(best.value - g.value);
-      return {{"value_opt_m", best.value},
-              {"normal_difference_opt_N", best.normal_difference},
-              {"value_grid_m", g.value},
-              {"normal_difference_grid_N", g.normal_difference},
-              {"grid_step_m", g.spacing},
-              {"difference_to_grid_m", diff},
-              {"within_resolution", diff <= g.spacing ? 1.0 : 0.0},
-              {"value_closed_form_m", cf},
-              {"closed_form_error_m", std::abs(best.value - cf)},
-              {"offset_opt_m", best.rover.centreOfMassOffset()},
-              {"lambda_v1_N", r.normal[0]},
-              {"lambda_v2_N", r.normal[1]},
-              {"evaluations", static_cast<double>(best.evaluations)}};
+      opt::Outputs out = ch3::sweepCheckOutputs(kCheck, {best.value, best.normal_difference, g.value,
+                                                         g.normal_difference, g.spacing, std::abs(best.value - g.value)});
+      out.insert(out.end(), {{"value_closed_form_m", cf},
+                             {"closed_form_error_m", std::abs(best.value - cf)},
+                             {"offset_opt_m", best.rover.centreOfMassOffset()},
+                             {"lambda_v1_N", r.normal[0]},
+                             {"lambda_v2_N", r.normal[1]},
+                             {"evaluations", static_cast<double>(best.evaluations)}});
+      return out;
     };
     return plan;
   }
@@ -97,7 +93,7 @@ struct ComOptimum : study::Study {
     const std::size_t status = t.column("status"), rc = t.column("rover"), vc = t.column("variable"),
                       ac = t.column("acceleration_m_s2"), oc = t.column("offset_opt_m");
     for (const auto& name : p.texts("rovers")) {
-      const rovers::PlanarRoverParameters rover = rovers::loadRover(study::dataFile("rovers", name, ".toml")).rover();
+      const rovers::PlanarRoverParameters rover = ch3::loadRoverParameters(name);
       PlotSeries pts{rover.name + " (NLopt, offset)", {}, {}, "points"};
       for (const CsvRow& row : t.rows())
         if (row.fields[status] == "ok" && row.fields[rc] == name && row.fields[vc] == "offset") {

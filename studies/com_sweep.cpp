@@ -18,18 +18,14 @@
 // -0.6..0.8 m (both axles stay loaded), the drawbar load acting at G.
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <sstream>
 
-#include "rover/core/AtomicFile.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/ModelComparison.hpp"
-#include "rover/optimize/design/TrendAgreement.hpp"
-#include "rover/rovers/PlanarRoverFile.hpp"
 #include "rover/studies/Study.hpp"
-#include "rover/terramechanics/SoilFile.hpp"
+#include "rover/studies/chapter3/Chapter3Study.hpp"
 
 using namespace rover;
+namespace ch3 = rover::study::chapter3;
 
 namespace {
 
@@ -49,75 +45,48 @@ struct ComSweep : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addText("rover", "juno", "-", "rover file: name in data/rovers/ or path");
-    p.addText("soil", "table3_1", "-", "base soil: name in data/soils/ or path");
-    p.addNumbers("kc_factors", {1, 20, 1, 1, 20}, "-", "k_c factors of the soil variants (paired with kphi_factors)")
-        .above(0);
-    p.addNumbers("kphi_factors", {1, 1, 0.5, 2, 0.5}, "-", "k_phi factors of the soil variants").above(0);
+    ch3::declareSoilVariants(p, "base soil: name in data/soils/ or path");
     p.addNumbers("offsets", range(-0.6, 0.1, 15), "m",
                  "CoM offset of the main body forward of the axles' midpoint (b1 = L/2 - d, b2 = L/2 + d)");
     p.addNumber("slip", 0.2, "-", "slip i of both coupled axles").atLeast(0).below(1);
     p.addNumber("omega", 0.5, "rad/s", "wheel rolling rate (Juno experiment: 0.5 rad/s)").above(0);
     p.addNumber("acceleration", 0.0, "m/s^2", "x_G'' of the observative model (0: constant speed)");
-    p.addNumber("t_end", 5.0, "s", "length of each drawbar-pull run").above(0);
-    p.addNumber("window", 1.0, "s", "averaging window at the end of the run").above(0);
-    p.addNumber("step", 1e-3, "s", "time step").above(0).atMost(0.01);
+    ch3::declareDrawbarRun(p);
   }
 
   study::Plan plan(const study::Parameters& p) const override {
-    const auto rover_path = study::dataFile("rovers", p.text("rover"), ".toml");
-    const auto soil_path = study::dataFile("soils", p.text("soil"), ".toml");
-    const rovers::RoverDescription rover = rovers::loadRover(rover_path);
-    const auto variants = opt::soilVariants(terra::loadSoil(soil_path), std::filesystem::path(p.text("soil")).stem().string(),
-                                            p.numbers("kc_factors"), p.numbers("kphi_factors"));
-    const rovers::PlanarRoverParameters params = rover.rover();
+    const ch3::RoverOnSoils setup = ch3::loadRoverOnSoils(p);
+    const rovers::PlanarRoverParameters params = setup.rover.rover();
     for (double d : p.numbers("offsets"))
       if (std::abs(d) >= 0.5 * params.wheelbase())
         throw InputError("parameter 'offsets': " + formatNumber(d) + " m puts the CoM outside the wheelbase (L = " +
                          formatNumber(params.wheelbase()) + " m)");
-    rovers::DrawbarRunOptions o;
+    rovers::DrawbarRunOptions o = ch3::drawbarRunOptions(p);
     o.slip = p.number("slip");
-    o.omega = p.number("omega");
-    o.t_end = p.number("t_end");
-    o.window = p.number("window");
-    o.step = p.number("step");
-    if (o.t_end < o.ramp_time + o.window)
-      throw InputError("parameter 't_end': must be >= 1 s (the ramp) + window");
     const double a = p.number("acceleration");
-    std::map<std::string, rovers::SoilContact> contacts;
-    std::vector<std::string> labels;
-    for (const auto& v : variants) {
-      contacts.emplace(v.label, rover.contact(v.soil));
-      labels.push_back(v.label);
-    }
     study::Plan plan;
-    plan.inputs = {rover_path, soil_path};
-    plan.sweep = opt::Sweep::grid({opt::texts("soil", labels), opt::numbers("com_offset_m", p.numbers("offsets"))});
+    plan.inputs = setup.inputs();
+    plan.sweep = opt::Sweep::grid({setup.soilDimension(), opt::numbers("com_offset_m", p.numbers("offsets"))});
     plan.outputs = opt::coupledComparisonColumns();
-    plan.evaluate = [contacts, o, a, params](const opt::Point& x) {
+    plan.evaluate = [setup, o, a, params](const opt::Point& x) {
       const rovers::PlanarRoverParameters q = rovers::withCentreOfMassOffset(params, x.number("com_offset_m"));
-      return opt::coupledComparisonOutputs(opt::compareCoupled(q, contacts.at(x.text("soil")), o, a));
+      return opt::coupledComparisonOutputs(opt::compareCoupled(q, setup.contact(x), o, a));
     };
     return plan;
   }
 
   void report(study::Report& r) const override {
-    const CsvTable& t = r.results();
-    const std::vector<std::string> soils = opt::groupsOf(t, "soil");
+    const ch3::SoilCurves series(r.results(), "com_offset_m");
+    const std::vector<std::string>& soils = series.soils();
     if (soils.empty()) return;
     const std::string& base = soils.front();
-    auto series = [&](const std::string& soil, const std::string& y, std::string title, int dash) {
-      const opt::XY xy = opt::seriesOf(t, "soil", soil, "com_offset_m", y);
-      PlotSeries s{std::move(title), xy.x, xy.y};
-      s.dash = dash;
-      return s;
-    };
     auto crossing = [&](const std::string& soil, const std::string& col) {
-      return opt::zeroCrossing(opt::seriesOf(t, "soil", soil, "com_offset_m", col));
+      return opt::zeroCrossing(series.xy(soil, col));
     };
     // Offset of the largest net tangential force: the best grid point refined
     // by the parabola through it and its neighbours.
     auto argmax = [&](const std::string& soil) {
-      const opt::XY xy = opt::seriesOf(t, "soil", soil, "com_offset_m", "net_tangential_N");
+      const opt::XY xy = series.xy(soil, "net_tangential_N");
       if (xy.x.empty()) return std::make_pair(std::nan(""), std::nan(""));
       const std::size_t k = std::max_element(xy.y.begin(), xy.y.end()) - xy.y.begin();
       if (k == 0 || k + 1 == xy.x.size()) return std::make_pair(xy.x[k], xy.y[k]);
@@ -158,19 +127,16 @@ struct ComSweep : study::Study {
       s.legend_position = "outside right";
       r.plot("fig3_7b_net_tangential", s);
     }
-    const auto trend = opt::trendAgreement(
-        t, "soil",
-        {{"normal balance vs net tangential", "normal_balance_obs_N", "net_tangential_N"},
-         {"predictive normal balance vs net tangential", "normal_balance_pred_N", "net_tangential_N"},
-         {"front normal", "lambda_v1_N", "F_v1_N"},
-         {"rear normal", "lambda_v2_N", "F_v2_N"}});
-    writeFileAtomic(r.dir() / "trend_agreement.csv", opt::trendAgreementCsv(trend, "soil"));
-    std::ostringstream k;
-    writeCsvRow(k, {"soil", "quantity", "value"});
+    ch3::writeTrendAgreement(r, {{"normal balance vs net tangential", "normal_balance_obs_N", "net_tangential_N"},
+                                 {"predictive normal balance vs net tangential", "normal_balance_pred_N",
+                                  "net_tangential_N"},
+                                 {"front normal", "lambda_v1_N", "F_v1_N"},
+                                 {"rear normal", "lambda_v2_N", "F_v2_N"}});
+    ch3::KeyNumbers k;
     for (const auto& soil : soils) {
-      auto row = [&](const std::string& q, double v) { writeCsvRow(k, {csvField(soil), csvField(q), formatNumber(v)}); };
+      auto row = [&](const std::string& q, double v) { k.add(soil, q, v); };
       const auto [xmax, ymax] = argmax(soil);
-      const opt::XY f = opt::seriesOf(t, "soil", soil, "com_offset_m", "net_tangential_N");
+      const opt::XY f = series.xy(soil, "net_tangential_N");
       row("offset of the largest net tangential force (parabola through the best grid points) [m]", xmax);
       row("largest net tangential force on the grid [N]", ymax);
       row("net tangential force, smallest offset [N]", f.y.empty() ? std::nan("") : f.y.front());
@@ -178,7 +144,7 @@ struct ComSweep : study::Study {
       row("offset where the predictive normal forces are equal [m]", crossing(soil, "normal_difference_pred_N"));
       row("offset where the observative normal forces are equal [m]", crossing(soil, "normal_difference_obs_N"));
     }
-    writeFileAtomic(r.dir() / "key_numbers.csv", k.str());
+    k.write(r);
   }
 };
 

@@ -22,12 +22,11 @@
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/ModelComparison.hpp"
-#include "rover/optimize/design/TrendAgreement.hpp"
-#include "rover/rovers/PlanarRoverFile.hpp"
 #include "rover/studies/Study.hpp"
-#include "rover/terramechanics/SoilFile.hpp"
+#include "rover/studies/chapter3/Chapter3Study.hpp"
 
 using namespace rover;
+namespace ch3 = rover::study::chapter3;
 
 namespace {
 
@@ -41,62 +40,43 @@ struct JunoConfigurations : study::Study {
   void declare(study::Parameters& p) const override {
     p.addText("rover", "juno", "-", "rover file with a [payload] at configuration A: name in data/rovers/ or path");
     p.addNumber("shift", 0.91, "m", "rearward move of the payload from A to B (thesis: 0.91 m)");
-    p.addText("soil", "table3_1", "-", "base soil: name in data/soils/ or path");
-    p.addNumbers("kc_factors", {1, 20, 1, 1, 20}, "-", "k_c factors of the soil variants (paired with kphi_factors)")
-        .above(0);
-    p.addNumbers("kphi_factors", {1, 1, 0.5, 2, 0.5}, "-", "k_phi factors of the soil variants").above(0);
+    ch3::declareSoilVariants(p, "base soil: name in data/soils/ or path");
     p.addNumbers("slips", {0.1, 0.2, 0.3, 0.4}, "-", "slips of the coupled axles").atLeast(0).below(1);
     p.addNumber("omega", 0.5, "rad/s", "wheel rolling rate (the experiment: 0.5 rad/s)").above(0);
     p.addNumbers("measured_drawbar_pull", {290, 340}, "N",
                  "drawbar pulls measured in the thesis for A and B (Fig. 3.8), for the ranking check only");
-    p.addNumber("t_end", 5.0, "s", "length of each drawbar-pull run").above(0);
-    p.addNumber("window", 1.0, "s", "averaging window at the end of the run").above(0);
-    p.addNumber("step", 1e-3, "s", "time step").above(0).atMost(0.01);
+    ch3::declareDrawbarRun(p);
   }
 
   study::Plan plan(const study::Parameters& p) const override {
-    const auto rover_path = study::dataFile("rovers", p.text("rover"), ".toml");
-    const auto soil_path = study::dataFile("soils", p.text("soil"), ".toml");
-    const rovers::RoverDescription rover = rovers::loadRover(rover_path);
+    const ch3::RoverOnSoils setup = ch3::loadRoverOnSoils(p);
+    const rovers::RoverDescription& rover = setup.rover;
     if (!(rover.payload.mass > 0.0))
-      throw InputError(rover_path.string(), 0, "payload", "the Juno study needs a rover with a [payload] table");
+      throw InputError(setup.rover_file.string(), 0, "payload", "the Juno study needs a rover with a [payload] table");
     if (p.numbers("measured_drawbar_pull").size() != 2)
       throw InputError("parameter 'measured_drawbar_pull': give two values, A then B");
-    const auto variants = opt::soilVariants(terra::loadSoil(soil_path), std::filesystem::path(p.text("soil")).stem().string(),
-                                            p.numbers("kc_factors"), p.numbers("kphi_factors"));
     const std::map<std::string, rovers::PlanarRoverParameters> configs = {
         {"A", rover.roverWithPayloadAt(rover.payload.x)},
         {"B", rover.roverWithPayloadAt(rover.payload.x - p.number("shift"))}};
     for (const auto& [name, c] : configs)
       if (c.b1 < 0.0 || c.b2 < 0.0)
         throw InputError("parameter 'shift': configuration " + name + " puts the CoM outside the wheelbase");
-    rovers::DrawbarRunOptions o;
-    o.omega = p.number("omega");
-    o.t_end = p.number("t_end");
-    o.window = p.number("window");
-    o.step = p.number("step");
-    if (o.t_end < o.ramp_time + o.window) throw InputError("parameter 't_end': must be >= 1 s (the ramp) + window");
-    std::map<std::string, rovers::SoilContact> contacts;
-    std::vector<std::string> labels;
-    for (const auto& v : variants) {
-      contacts.emplace(v.label, rover.contact(v.soil));
-      labels.push_back(v.label);
-    }
+    const rovers::DrawbarRunOptions o = ch3::drawbarRunOptions(p);
     study::Plan plan;
-    plan.inputs = {rover_path, soil_path};
-    plan.sweep = opt::Sweep::grid({opt::texts("soil", labels), opt::numbers("slip", p.numbers("slips")),
+    plan.inputs = setup.inputs();
+    plan.sweep = opt::Sweep::grid({setup.soilDimension(), opt::numbers("slip", p.numbers("slips")),
                                    opt::texts("configuration", {"A", "B"})});
     plan.outputs = opt::coupledComparisonColumns();
     plan.outputs.push_back("payload_x_m");
     plan.outputs.push_back("b1_m");
     plan.outputs.push_back("b2_m");
     const double xA = rover.payload.x, shift = p.number("shift");
-    plan.evaluate = [contacts, configs, o, xA, shift](const opt::Point& x) {
+    plan.evaluate = [setup, configs, o, xA, shift](const opt::Point& x) {
       rovers::DrawbarRunOptions run = o;
       run.slip = x.number("slip");
       const std::string& c = x.text("configuration");
       const rovers::PlanarRoverParameters& q = configs.at(c);
-      opt::Outputs out = opt::coupledComparisonOutputs(opt::compareCoupled(q, contacts.at(x.text("soil")), run, 0.0));
+      opt::Outputs out = opt::coupledComparisonOutputs(opt::compareCoupled(q, setup.contact(x), run, 0.0));
       out.emplace_back("payload_x_m", c == "A" ? xA : xA - shift);
       out.emplace_back("b1_m", q.b1);
       out.emplace_back("b2_m", q.b2);

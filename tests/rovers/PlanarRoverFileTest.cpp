@@ -105,3 +105,44 @@ TEST(PlanarRoverFile, BadInputNamesFileLineAndField) {
   }
   EXPECT_THROW(loadRover("/nonexistent/rover.toml"), InputError);
 }
+
+// The field rules of the shared TOML reader (rover/core/TomlFields.hpp) as a
+// rover file sees them.
+TEST(PlanarRoverFile, FieldRulesOfTheSharedTomlReader) {
+  // An integer is a number: "mass = 10" reads as 10.0 kg.
+  EXPECT_DOUBLE_EQ(parseRover(replaced(kValid, "mass = 10.0", "mass = 10"), "ok.toml").base.body_mass, 10.0);
+  {
+    // inf is a TOML float but no mass: rejected at its line.
+    const InputError e = failure(replaced(kValid, "inertia = 1.0", "inertia = inf"));
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_EQ(e.field(), "body.inertia");
+    EXPECT_EQ(e.problem(), "must be finite");
+  }
+  {
+    // A missing key of a table is reported at the table's line.
+    const InputError e = failure(replaced(kValid, "b2 = 0.4\n", ""));
+    EXPECT_EQ(e.line(), 12);
+    EXPECT_EQ(e.field(), "geometry.b2");
+    EXPECT_EQ(e.problem(), "missing (required)");
+  }
+  {
+    // A value where a table belongs.
+    const InputError e = failure("name = \"t\"\nbody = 3\n");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "body");
+    EXPECT_EQ(e.problem(), "expected a table [body]");
+  }
+  {
+    // A table where a string belongs, and an unknown key at the root.
+    EXPECT_EQ(failure(replaced(kValid, "name = \"t\"", "name = 5")).problem(), "expected a string");
+    const InputError e = failure(std::string("colour = \"red\"\n") + kValid);
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.field(), "colour");
+    EXPECT_EQ(e.problem(), "unknown key");
+  }
+  {
+    // The message names file, line and field.
+    const InputError e = failure(replaced(kValid, "c_z = 100.0", "c_z = -1.0"));
+    EXPECT_EQ(std::string(e.what()), "bad.toml:17: field 'predictive.c_z': must be >= 0");
+  }
+}

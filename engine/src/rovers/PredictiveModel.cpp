@@ -108,6 +108,34 @@ double stiffTimeConstant(const PlanarRover& rover, const std::array<terra::WongR
   return tau;
 }
 
+// A run of the predictive model: the rover at rest on the soil
+// (staticEquilibrium), then a trapezoidal-rule simulator with the given
+// formulation started there. The engine's warnings (iteration caps) are not
+// printed: the caps are counted in SimulatorStats::corrector_cap_hits, which
+// the run results report.
+struct Run {
+  mbd::State s;
+  mbd::Simulator sim;
+
+  Run(PlanarRover& rover, mbd::Formulation formulation, double step)
+      : s(staticEquilibrium(rover)), sim(rover, formulationOptions(formulation), trapezoidal(step)) {
+    sim.setWarningHandler([](const std::string&) {});
+    sim.initialize(s);
+  }
+
+  static mbd::FormulationOptions formulationOptions(mbd::Formulation kind) {
+    mbd::FormulationOptions fo;
+    fo.kind = kind;
+    return fo;
+  }
+  static mbd::IntegratorOptions trapezoidal(double step) {
+    mbd::IntegratorOptions io;
+    io.kind = mbd::Integrator::Trapezoidal;
+    io.step = step;
+    return io;
+  }
+};
+
 }  // namespace
 
 mbd::State staticEquilibrium(PlanarRover& rover, double t) {
@@ -186,16 +214,9 @@ TorqueRunResult simulateTorqueDriven(const PlanarRoverParameters& p, const SoilC
   const terra::Wheel w{p.wheel_radius, p.wheel_width, 0.0};
   const std::array<terra::WongReeceWheel, 2> models{terra::WongReeceWheel(w, contact.soil, contact.model),
                                                     terra::WongReeceWheel(w, contact.soil, contact.model)};
-  mbd::State s = staticEquilibrium(rover);
-  mbd::FormulationOptions fo;
-  fo.kind = mbd::Formulation::Unconstrained;
-  mbd::IntegratorOptions io;
-  io.kind = mbd::Integrator::Trapezoidal;
-  io.step = o.step;
-  mbd::Simulator sim(rover, fo, io);
-  std::string warning;
-  sim.setWarningHandler([&warning](const std::string& m) { warning = m; });
-  sim.initialize(s);
+  Run run(rover, mbd::Formulation::Unconstrained, o.step);
+  mbd::State& s = run.s;
+  mbd::Simulator& sim = run.sim;
   TorqueRunResult res;
   res.min_step_used = o.step;
   Accumulator acc;
@@ -255,16 +276,9 @@ DrawbarRunResult simulateCoupledDrawbarPull(const PlanarRoverParameters& p, cons
   PlanarRover rover(p, {Specification::wheelRate(0, omega), Specification::wheelRate(1, omega),
                         Specification::forwardSpeed(speed)},
                     contact);
-  mbd::State s = staticEquilibrium(rover);
-  mbd::FormulationOptions fo;
-  fo.kind = mbd::Formulation::AugmentedLagrangian;
-  mbd::IntegratorOptions io;
-  io.kind = mbd::Integrator::Trapezoidal;
-  io.step = o.step;
-  mbd::Simulator sim(rover, fo, io);
-  std::string warning;
-  sim.setWarningHandler([&warning](const std::string& m) { warning = m; });
-  sim.initialize(s);
+  Run run(rover, mbd::Formulation::AugmentedLagrangian, o.step);
+  mbd::State& s = run.s;
+  mbd::Simulator& sim = run.sim;
   DrawbarRunResult res;
   Accumulator acc;
   const double window_start = o.t_end - o.window;

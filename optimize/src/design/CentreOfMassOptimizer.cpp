@@ -5,6 +5,7 @@
 #include <nlopt.hpp>
 
 #include "rover/core/Error.hpp"
+#include "rover/optimize/nlopt/NloptRun.hpp"
 #include "rover/rovers/ObservativeModel.hpp"
 
 namespace rover::opt {
@@ -94,31 +95,15 @@ BalanceOptimum equalizeNormalReactions(const rovers::RoverDescription& rover, Ba
   opt.set_maxeval(o.max_evaluations);
   std::vector<double> x = {0.5 * (o.lower + o.upper)};
   double f = 0.0;
-  nlopt::result result = nlopt::FAILURE;
-  try {
-    result = opt.optimize(x, f);
-  } catch (const nlopt::roundoff_limited&) {
-    result = nlopt::ROUNDOFF_LIMITED;  // at machine precision; the point is checked below
-  } catch (const rover::Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw ComputationError(std::string("equalizeNormalReactions: NLopt failed: ") + e.what());
-  }
-  if (result == nlopt::MAXEVAL_REACHED || result == nlopt::MAXTIME_REACHED || result < 0)
-    throw ComputationError("equalizeNormalReactions: NLopt stopped before converging (result " +
-                           std::to_string(static_cast<int>(result)) + ")");
+  // ROUNDOFF_LIMITED counts as converged (machine precision); the point is
+  // evaluated again below.
+  const nlopt::result result = optimizeOrThrow(opt, x, f, "equalizeNormalReactions");
   BalanceOptimum out;
   out.value = x[0];
   out.rover = balanceDesign(rover, variable, x[0]);
   out.normal_difference = rovers::observativeReactions(out.rover, 1.0, acceleration).normalDifference();
   out.evaluations = ctx.evaluations;
-  switch (result) {
-    case nlopt::SUCCESS: out.status = "SUCCESS"; break;
-    case nlopt::FTOL_REACHED: out.status = "FTOL_REACHED"; break;
-    case nlopt::XTOL_REACHED: out.status = "XTOL_REACHED"; break;
-    case nlopt::ROUNDOFF_LIMITED: out.status = "ROUNDOFF_LIMITED"; break;
-    default: out.status = "STOPVAL_REACHED"; break;
-  }
+  out.status = nloptResultName(result);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <nlopt.hpp>
 
 #include "rover/core/Error.hpp"
+#include "rover/optimize/nlopt/NloptRun.hpp"
 
 namespace rover::opt {
 namespace {
@@ -51,19 +52,6 @@ double frictionConstraint(unsigned, const double* x, double* grad, void* data) {
   return d->sign * r.tangential[d->wheel] / r.normal[d->wheel] - x[1];
 }
 
-const char* resultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
-    default: return "FAILURE";
-  }
-}
-
 void checkBounds(const TorqueSplitOptions& o) {
   if (!(o.alpha_min > 0.0) || !(o.alpha_max > o.alpha_min) || !std::isfinite(o.alpha_max))
     throw InputError("torque split: need 0 < alpha_min < alpha_max");
@@ -92,24 +80,13 @@ TorqueSplitOptimum minimizeVirtualFriction(const rovers::PlanarRoverParameters& 
   // Start at alpha = 1 on the epigraph boundary.
   std::vector<double> x = {0.0, ctx.at(0.0).virtualFriction()};
   double f = 0.0;
-  nlopt::result result = nlopt::FAILURE;
-  try {
-    result = opt.optimize(x, f);
-  } catch (const nlopt::roundoff_limited&) {
-    result = nlopt::ROUNDOFF_LIMITED;
-  } catch (const rover::Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw ComputationError(std::string("minimizeVirtualFriction: NLopt failed: ") + e.what());
-  }
-  if (result == nlopt::MAXEVAL_REACHED || result == nlopt::MAXTIME_REACHED || result < 0)
-    throw ComputationError(std::string("minimizeVirtualFriction: NLopt stopped with ") + resultName(result));
+  const nlopt::result result = optimizeOrThrow(opt, x, f, "minimizeVirtualFriction");
   TorqueSplitOptimum out;
   out.alpha = std::exp(x[0]);
   out.reactions = rovers::observativeReactions(rover, out.alpha, acceleration);
   out.virtual_friction = out.reactions.virtualFriction();
   out.evaluations = ctx.evaluations;
-  out.status = resultName(result);
+  out.status = nloptResultName(result);
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
+#include "rover/optimize/nlopt/NloptRun.hpp"
 
 namespace rover::opt {
 
@@ -71,23 +72,6 @@ double negativeDrawbarPull(const std::vector<double>& x, std::vector<double>& gr
   return -v.drawbar_pull;  // F_Di >= 0, Eq. (4.11)
 }
 
-const char* resultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "FORCED_STOP";
-    case nlopt::INVALID_ARGS: return "INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
-    case nlopt::FAILURE: return "FAILURE";
-    default: return "UNKNOWN";
-  }
-}
-
 }  // namespace
 
 LoadSolution maximizeWithNlopt(const LoadProblem& problem, const NloptLoadOptions& options) {
@@ -115,28 +99,21 @@ LoadSolution maximizeWithNlopt(const LoadProblem& problem, const NloptLoadOption
   if (!slsqp) opt.set_initial_step(std::max(1e-3 * problem.total_load, 1.0));
 
   double f = 0.0;
-  nlopt::result result = nlopt::FAILURE;
   const std::string name = slsqp ? "nlopt-slsqp" : "nlopt-cobyla";
-  try {
-    result = opt.optimize(x, f);
-  } catch (const nlopt::roundoff_limited&) {
-    result = nlopt::ROUNDOFF_LIMITED;  // x holds the last point; checked below
-  } catch (const nlopt::forced_stop&) {
-    throw ComputationError(name + ": stopped by a curve error: " + ctx.error);
-  } catch (const std::exception& e) {
-    throw ComputationError(name + ": " + e.what() + (ctx.error.empty() ? "" : " (" + ctx.error + ")"));
-  }
+  // A ROUNDOFF_LIMITED stop leaves the last point in x; it is checked below.
+  const NloptOutcome run = runNlopt(opt, x, f);
   if (!ctx.error.empty()) throw ComputationError(name + ": stopped by a curve error: " + ctx.error);
-  if (result == nlopt::MAXEVAL_REACHED || result == nlopt::MAXTIME_REACHED || result < 0)
-    throw ComputationError(name + ": " + resultName(result) + " after " + std::to_string(ctx.evaluations) +
-                           " evaluations");
+  if (!run.converged())
+    throw ComputationError(name + ": " + run.name() + " after " + std::to_string(ctx.evaluations) + " evaluations" +
+                           (run.failure.empty() ? "" : " (" + run.failure + ")"));
+  const nlopt::result result = run.result;
   const double violation = constraintViolation(problem, x);
   if (violation > 1e-6 * problem.total_load)
-    throw ComputationError(name + ": " + resultName(result) + " at a point violating the constraints by " +
+    throw ComputationError(name + ": " + nloptResultName(result) + " at a point violating the constraints by " +
                            formatNumber(violation) + " N");
   LoadSolution s = evaluateDistribution(problem, x);
   s.solver = name;
-  s.status = resultName(result);
+  s.status = nloptResultName(result);
   s.iterations = opt.get_numevals();
   s.evaluations = ctx.evaluations;
   return s;

@@ -1,0 +1,269 @@
+// Every predefined study (the executables `studies --names` lists) run end to
+// end on a small grid, as a child process with one thread: it exits 0, writes
+// results.csv with ok rows, a meta.json that names it and at least one plot
+// script, and its small run shows one physical statement of the thesis
+// section it reproduces. A study without a smoke case here fails
+// EveryListedStudyHasASmokeCase, which asks for one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <initializer_list>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ChildProcess.hpp"
+#include "rover/core/Csv.hpp"
+#include "rover/rovers/ObservativeModel.hpp"
+#include "rover/rovers/PlanarRoverFile.hpp"
+
+using namespace rover;
+using namespace rover::test;
+
+namespace {
+
+/// A study's results.csv with lookups by column name.
+class Results {
+ public:
+  explicit Results(const fs::path& file) : t_(CsvTable::read(file)) {}
+  const CsvTable& table() const { return t_; }
+  double num(const CsvRow& r, const std::string& col) const { return t_.number(r, t_.column(col)); }
+  const std::string& text(const CsvRow& r, const std::string& col) const { return r.fields[t_.column(col)]; }
+  /// The rows with status ok.
+  std::vector<const CsvRow*> ok() const {
+    std::vector<const CsvRow*> out;
+    for (const CsvRow& r : t_.rows())
+      if (text(r, "status") == "ok") out.push_back(&r);
+    return out;
+  }
+  /// The one ok row whose columns hold the given texts (numbers as the study
+  /// prints them, e.g. "0.5").
+  const CsvRow& row(std::initializer_list<std::pair<std::string, std::string>> where) const {
+    const CsvRow* found = nullptr;
+    for (const CsvRow* r : ok()) {
+      bool match = true;
+      for (const auto& [col, value] : where) match = match && text(*r, col) == value;
+      if (match) {
+        if (found) throw std::runtime_error("several rows match in " + t_.source());
+        found = r;
+      }
+    }
+    if (!found) throw std::runtime_error("no ok row matches in " + t_.source());
+    return *found;
+  }
+
+ private:
+  CsvTable t_;
+};
+
+rovers::RoverDescription roverFile(const std::string& name) {
+  return rovers::loadRover(std::string(ROVER_SOURCE_DIR) + "/data/rovers/" + name + ".toml");
+}
+
+/// One study's smoke run: the --set values that make it small, and the
+/// physical statement its results must show.
+struct SmokeCase {
+  std::vector<std::string> set;
+  std::string statement;
+  std::function<void(const Results&, const fs::path& dir)> check;
+};
+
+const std::map<std::string, SmokeCase>& smokeCases() {
+  static const std::map<std::string, SmokeCase> cases = {
+      {"fd_vs_fn",
+       {{"soils=A", "slips=0.3", "loads=50,100,150"},
+        "Section 4.3.1: at the first loads the drawbar pull grows with the load",
+        [](const Results& r, const fs::path&) {
+          const double f50 = r.num(r.row({{"load_N", "50"}}), "drawbar_pull_N");
+          const double f100 = r.num(r.row({{"load_N", "100"}}), "drawbar_pull_N");
+          const double f150 = r.num(r.row({{"load_N", "150"}}), "drawbar_pull_N");
+          EXPECT_LT(f50, f100);
+          EXPECT_LT(f100, f150);
+        }}},
+      {"multipass_optimum",
+       {{"soils=B", "slips=0.5", "nfd_points=3", "envelope_samples=8"},
+        "Section 4.12 (Table 4.12): the optimum loads the wheels in the rut more than the one ahead, carries "
+        "w_t (Eq. 4.12) and beats the even distribution",
+        [](const Results& r, const fs::path&) {
+          const CsvRow& x = r.row({{"soil", "B"}});
+          for (const std::string src : {"fit", "model"}) {
+            const double n1 = r.num(x, src + "_Fn1_N"), n2 = r.num(x, src + "_Fn2_N"), n3 = r.num(x, src + "_Fn3_N");
+            EXPECT_GT(n3, n2) << src;
+            EXPECT_GT(n2, n1) << src;
+            EXPECT_NEAR(2.0 * (n1 + n2 + n3), 1424.7, 1e-6 * 1424.7) << src;  // two wheels per axle
+            EXPECT_GT(r.num(x, src + "_gain_N"), 0.0) << src;
+          }
+        }}},
+      {"multipass_fig447",
+       {{"slips=0.3"},
+        "Fig. 4.47 b, d: on the rut a second pass sinks less and pulls more than the first pass, and more so "
+        "after a 50 %-slip first pass than after a towed one",
+        [](const Results& r, const fs::path&) {
+          auto at = [&](const char* c, const char* col) { return r.num(r.row({{"case", c}}), col); };
+          EXPECT_LT(at("second_after_towed", "sinkage_m"), at("first_pass", "sinkage_m"));
+          EXPECT_LT(at("second_after_50pct", "sinkage_m"), at("second_after_towed", "sinkage_m"));
+          EXPECT_GT(at("second_after_towed", "drawbar_pull_N"), at("first_pass", "drawbar_pull_N"));
+          EXPECT_GT(at("second_after_50pct", "drawbar_pull_N"), at("second_after_towed", "drawbar_pull_N"));
+        }}},
+      {"alpha_sweep",
+       {{"kc_factors=1", "kphi_factors=1", "alphas=0.5,2"},
+        "Section 3.4.3, Eqs. (3.25)-(3.26): the observative normal reactions do not depend on alpha (only on the "
+        "acceleration); more torque to the rear lowers the front slip and raises the rear slip",
+        [](const Results& r, const fs::path&) {
+          const rovers::PlanarRoverParameters rover = roverFile("small_rover").rover();
+          for (const CsvRow* x : r.ok()) {
+            // Eq. (3.19) at the row's acceleration but alpha = 1 gives the row's normal reactions.
+            const rovers::ObservativeReactions o =
+                rovers::observativeReactions(rover, 1.0, r.num(*x, "acceleration_m_s2"));
+            EXPECT_NEAR(r.num(*x, "lambda_v1_N"), o.normal[0], 1e-9 * o.normal[0]);
+            EXPECT_NEAR(r.num(*x, "lambda_v2_N"), o.normal[1], 1e-9 * o.normal[1]);
+          }
+          const CsvRow &lo = r.row({{"alpha", "0.5"}}), &hi = r.row({{"alpha", "2"}});
+          EXPECT_GT(r.num(lo, "slip1"), r.num(hi, "slip1"));
+          EXPECT_LT(r.num(lo, "slip2"), r.num(hi, "slip2"));
+        }}},
+      {"radius_sweep",
+       {{"kc_factors=1", "kphi_factors=1", "radii=0.16,0.24"},
+        "Fig. 3.5: larger wheels slip less under the same torque; at alpha = 1 the observative model splits the "
+        "traction equally (Eqs. 3.23-3.24)",
+        [](const Results& r, const fs::path&) {
+          const CsvRow &small = r.row({{"radius_m", "0.16"}}), &large = r.row({{"radius_m", "0.24"}});
+          EXPECT_LT(r.num(large, "slip1"), r.num(small, "slip1"));
+          EXPECT_LT(r.num(large, "slip2"), r.num(small, "slip2"));
+          for (const CsvRow* x : r.ok())
+            EXPECT_NEAR(r.num(*x, "lambda_u1_N"), r.num(*x, "lambda_u2_N"), 1e-9 * std::abs(r.num(*x, "lambda_u1_N")));
+        }}},
+      {"com_sweep",
+       {{"kc_factors=1", "kphi_factors=1", "offsets=-0.2,0,0.2"},
+        "Fig. 3.7a: moving G forward loads the front axle in both models; at constant speed the observative "
+        "normal reactions are equal with G midway and always sum to the weight",
+        [](const Results& r, const fs::path&) {
+          const rovers::PlanarRoverParameters rover = roverFile("juno").rover();
+          const double weight = rover.totalMass() * rover.gravity;
+          const CsvRow &back = r.row({{"com_offset_m", "-0.2"}}), &mid = r.row({{"com_offset_m", "0"}}),
+                       &front = r.row({{"com_offset_m", "0.2"}});
+          EXPECT_LT(r.num(back, "F_v1_N"), r.num(mid, "F_v1_N"));
+          EXPECT_LT(r.num(mid, "F_v1_N"), r.num(front, "F_v1_N"));
+          EXPECT_LT(r.num(back, "lambda_v1_N"), r.num(front, "lambda_v1_N"));
+          EXPECT_NEAR(r.num(mid, "lambda_v1_N"), r.num(mid, "lambda_v2_N"), 1e-9 * weight);
+          for (const CsvRow* x : r.ok())
+            EXPECT_NEAR(r.num(*x, "lambda_v1_N") + r.num(*x, "lambda_v2_N"), weight, 1e-9 * weight);
+        }}},
+      {"juno_configurations",
+       {{"kc_factors=1", "kphi_factors=1", "slips=0.2"},
+        "Section 3.5: the observative normal-force difference is 1571.6 N for A and 812.3 N for B, so the "
+        "observative model ranks B above A, as the measurement does",
+        [](const Results& r, const fs::path& dir) {
+          const Results ranking(dir / "ranking.csv");
+          ASSERT_EQ(ranking.table().rows().size(), 1u);
+          const CsvRow& k = ranking.table().rows().front();
+          EXPECT_NEAR(ranking.num(k, "normal_difference_A_N"), 1571.6, 0.05);
+          EXPECT_NEAR(ranking.num(k, "normal_difference_B_N"), 812.3, 0.05);
+          EXPECT_EQ(ranking.text(k, "observative_ranks_B_above_A"), "1");
+          EXPECT_EQ(ranking.text(k, "measured_ranks_B_above_A"), "1");
+          // The same numbers in results.csv (configuration B has the payload 0.91 m further back).
+          EXPECT_NEAR(r.num(r.row({{"configuration", "A"}}), "payload_x_m") -
+                          r.num(r.row({{"configuration", "B"}}), "payload_x_m"),
+                      0.91, 1e-12);
+        }}},
+      {"alpha_optimum",
+       {{"rovers=small_rover", "accelerations=0.5,1", "grid_points=201"},
+        "Section 2.4 criterion: at the torque ratio that minimizes the virtual friction both wheels need the "
+        "same friction |lambda_u / lambda_v|; the optimum is the closed form alpha* and lies within the sweep's "
+        "resolution",
+        [](const Results& r, const fs::path&) {
+          ASSERT_EQ(r.ok().size(), 2u);
+          for (const CsvRow* x : r.ok()) {
+            const double mu1 = std::abs(r.num(*x, "lambda_u1_N") / r.num(*x, "lambda_v1_N"));
+            const double mu2 = std::abs(r.num(*x, "lambda_u2_N") / r.num(*x, "lambda_v2_N"));
+            EXPECT_NEAR(mu1, mu2, 1e-7 * mu1);
+            EXPECT_NEAR(r.num(*x, "virtual_friction_opt"), std::max(mu1, mu2), 1e-12);
+            EXPECT_LT(r.num(*x, "closed_form_relative_error"), 1e-7);
+            EXPECT_EQ(r.text(*x, "within_resolution"), "1");
+          }
+        }}},
+      {"com_optimum",
+       {{"rovers=juno", "accelerations=0,1", "grid_points=101"},
+        "Section 3.5 (Eqs. 3.25-3.26): the optimum equalizes the observative normal reactions; at constant speed "
+        "G is midway between the axles, when accelerating it moves forward",
+        [](const Results& r, const fs::path&) {
+          ASSERT_EQ(r.ok().size(), 4u);  // offset and payload, two accelerations
+          for (const CsvRow* x : r.ok()) {
+            const double n1 = r.num(*x, "lambda_v1_N"), n2 = r.num(*x, "lambda_v2_N");
+            EXPECT_NEAR(n1, n2, 1e-6 * (n1 + n2)) << r.text(*x, "variable");
+            EXPECT_EQ(r.text(*x, "within_resolution"), "1");
+          }
+          for (const char* v : {"offset", "payload"}) {
+            EXPECT_NEAR(r.num(r.row({{"variable", v}, {"acceleration_m_s2", "0"}}), "offset_opt_m"), 0.0, 1e-6) << v;
+            EXPECT_GT(r.num(r.row({{"variable", v}, {"acceleration_m_s2", "1"}}), "offset_opt_m"), 0.0) << v;
+          }
+        }}},
+  };
+  return cases;
+}
+
+/// The names `studies --names` prints, one per line.
+std::vector<std::string> listedStudies() {
+  const fs::path dir = scratch("smoke_index");
+  std::string out, err;
+  const int status = run({bin("studies"), "--names"}, dir / "studies", &out, &err);
+  if (status != 0) throw std::runtime_error("`studies --names` exited " + std::to_string(status) + ": " + err);
+  std::vector<std::string> names;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) names.push_back(line);
+  return names;
+}
+
+std::vector<std::string> caseNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, c] : smokeCases()) names.push_back(name);
+  return names;
+}
+
+}  // namespace
+
+TEST(PredefinedStudiesSmoke, EveryListedStudyHasASmokeCase) {
+  const std::vector<std::string> listed = listedStudies();
+  ASSERT_FALSE(listed.empty()) << "`studies --names` listed no study";
+  for (const auto& name : listed)
+    EXPECT_TRUE(smokeCases().count(name))
+        << "study '" << name << "' is listed by `studies --names` but has no smoke case: add one to smokeCases() in "
+        << "tests/studies/PredefinedStudiesSmokeTest.cpp (a --set grid that runs in well under 5 s on one core, and "
+        << "a physical statement its results must show)";
+  for (const auto& name : caseNames())
+    EXPECT_TRUE(std::find(listed.begin(), listed.end(), name) != listed.end())
+        << "smoke case '" << name << "' names no study listed by `studies --names`: remove or rename it";
+}
+
+class Smoke : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Smoke, RunsOnASmallGridAndShowsItsPhysics) {
+  const std::string name = GetParam();
+  const SmokeCase& c = smokeCases().at(name);
+  const fs::path dir = scratch("smoke_" + name) / "out";
+  std::vector<std::string> argv{bin(name), "--out", dir.string(), "--threads", "1", "--quiet"};
+  for (const auto& s : c.set) argv.insert(argv.end(), {"--set", s});
+  std::string err;
+  ASSERT_EQ(run(argv, dir.string() + ".log", nullptr, &err), 0) << name << ": " << err;
+
+  ASSERT_TRUE(fs::exists(dir / "results.csv")) << name;
+  const Results results(dir / "results.csv");
+  EXPECT_TRUE(results.table().hasColumn("status")) << name;
+  EXPECT_FALSE(results.ok().empty()) << name << ": no row with status ok";
+
+  const auto meta = nlohmann::json::parse(readFile(dir / "meta.json"));
+  EXPECT_EQ(meta.at("study"), name);
+
+  std::size_t scripts = 0;
+  for (const auto& e : fs::directory_iterator(dir)) scripts += e.path().extension() == ".gp";
+  EXPECT_GE(scripts, 1u) << name << ": no plot script (.gp) written";
+
+  SCOPED_TRACE(name + ": " + c.statement);
+  c.check(results, dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(PredefinedStudies, Smoke, ::testing::ValuesIn(caseNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
