@@ -25,12 +25,6 @@ using namespace rover;
 
 namespace {
 
-std::vector<double> steps(double first, double step, int count) {
-  std::vector<double> v;
-  // first + k*step rounded to 1e-9 so that 0.1*3 prints as 0.3, not 0.30000000000000004
-  for (int k = 0; k < count; ++k) v.push_back(std::round((first + k * step) * 1e9) / 1e9);
-  return v;
-}
 
 /// A file-name-safe name for a soil given by name or path.
 std::string plotKey(const std::string& soil) {
@@ -48,8 +42,8 @@ struct FdVsFn : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addTexts("soils", {"A", "B"}, "-", "soils: names in data/soils/ (Table 4.1: A, B) or paths to soil TOML files");
-    p.addNumbers("slips", steps(0.1, 0.1, 9), "-", "slip ratios i, Eq. (3.12); one curve each").atLeast(-1).atMost(1);
-    p.addNumbers("loads", steps(20, 20, 30), "N", "vertical loads W (= F_n at steady state)").above(0);
+    p.addNumbers("slips", opt::decimalSteps(0.1, 0.1, 9), "-", "slip ratios i, Eq. (3.12); one curve each").atLeast(-1).atMost(1);
+    p.addNumbers("loads", opt::decimalSteps(20, 20, 30), "N", "vertical loads W (= F_n at steady state)").above(0);
     p.addText("model", "wong-reece", "-", "normal stress: wong-reece (rear region) or literal (Eq. 3.11 as printed)")
         .oneOf({"wong-reece", "literal"});
     p.addNumber("wheel_radius", 0.175, "m", "wheel radius r (RCP wheel)").above(0);

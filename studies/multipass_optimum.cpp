@@ -48,11 +48,6 @@ using namespace rover;
 
 namespace {
 
-std::vector<double> steps(double first, double step, int count) {
-  std::vector<double> v;
-  for (int k = 0; k < count; ++k) v.push_back(std::round((first + k * step) * 1e9) / 1e9);
-  return v;
-}
 
 /// A file-name-safe name for a case.
 std::string caseKey(const std::string& soil, double slip) {
@@ -204,7 +199,7 @@ struct MultipassOptimum : study::Study {
     p.addInteger("passes", 3, "-", "wheels in each rut (axles): pass k sees the soil compacted k-1 times").atLeast(1).atMost(10);
     p.addInteger("multiplicity", 2, "-", "wheels per axle (the RCP's two sides)").atLeast(1).atMost(8);
     p.addInteger("degree", 2, "-", "degree of the fitted polynomials (thesis: 2)").atLeast(1).atMost(8);
-    p.addNumbers("sample_loads", steps(50, 50, 12), "N", "loads of the single-wheel samples of each pass").above(0);
+    p.addNumbers("sample_loads", opt::decimalSteps(50, 50, 12), "N", "loads of the single-wheel samples of each pass").above(0);
     p.addNumber("max_wheel_load", 600.0, "N", "per-wheel load bound of both sources (the fits' sampled range)").above(0);
     p.addNumber("model_min_load", 1.0, "N", "smallest load of the wheel-model source (dF_D/dW -> inf at 0)").above(0);
     p.addNumber("nfd_max", 120.0, "N", "largest NFD (sample form) of the Fig. 4.49 envelope").above(0);

@@ -140,3 +140,21 @@ TEST(SweepSpace, BelowIsUniformOverItsRange) {
   for (int c : cells) chi2 += (c - 10000.0) * (c - 10000.0) / 10000.0;
   EXPECT_LT(chi2, 27.9);
 }
+
+namespace {
+
+// The defaults of the studies are decimal grids: the values must print as
+// written so that results files and --list-params read like the thesis.
+TEST(DecimalSteps, ValuesAreTheDecimalsAsWritten) {
+  const auto v = rover::opt::decimalSteps(0.1, 0.1, 9);
+  ASSERT_EQ(v.size(), 9u);
+  EXPECT_EQ(v[2], 0.3);  // 0.1 + 2 * 0.1 is 0.30000000000000004 unrounded
+  EXPECT_EQ(v[6], 0.7);
+  EXPECT_EQ(v[8], 0.9);
+  const auto loads = rover::opt::decimalSteps(20.0, 20.0, 30);
+  EXPECT_EQ(loads.front(), 20.0);
+  EXPECT_EQ(loads.back(), 600.0);
+  EXPECT_TRUE(rover::opt::decimalSteps(1.0, 1.0, 0).empty());
+}
+
+}  // namespace

@@ -52,50 +52,48 @@ KinematicReport solvePositionProblem(DynamicSystem& system, State& s, const Kine
   return rep;
 }
 
-KinematicReport solveVelocityProblem(DynamicSystem& system, State& s, const KinematicOptions& opt) {
+namespace {
+
+// Eqs. (B.41) and (B.44) share one shape, A_D x_D = -A_I x_I - r, with
+// x = v, r = b for velocities and x = vdot, r = gamma for accelerations:
+// one linear least-squares solve in the dependent coordinates, the
+// independent ones (already in x) kept.
+KinematicReport solveLinearLevel(DynamicSystem& system, const State& s, Eigen::VectorXd Terms::*r,
+                                 Eigen::VectorXd& x, const KinematicOptions& opt) {
   const BlockLayout& L = system.layout();
   const Partition P = partition(L.nv(), opt.independent);
   Terms T;
   T.resize(L);
   system.evaluate(s.t, s.q, s.v, eval::kJacobian | eval::kVelocity, T);
+  const Eigen::VectorXd& rt = T.*r;
   const std::vector<int> rows = selectRows(L, T, false);
   Sparse AD, AI;
   split(L, T, rows, P, AD, AI);
-  // Eq. (B.41): A_D v_D = -A_I v_I - b.
-  const Eigen::VectorXd rhs = -(AI * gather(s.v, P, false)) - selected(T.b, rows);
+  const Eigen::VectorXd rhs = -(AI * gather(x, P, false)) - selected(rt, rows);
   KinematicReport rep;
   rep.equations = static_cast<int>(rows.size());
   rep.unknowns = P.n_dep;
-  const Eigen::VectorXd vd = leastSquares(AD, rhs, opt.rank_threshold, rep.rank);
-  scatterDependent(vd, P, s.v);
+  const Eigen::VectorXd xd = leastSquares(AD, rhs, opt.rank_threshold, rep.rank);
+  scatterDependent(xd, P, x);
   Eigen::VectorXd w(L.m);
-  multiplyA(L, T, s.v, w);
-  rep.residual = rows.empty() ? 0.0 : selected(w + T.b, rows).lpNorm<Eigen::Infinity>();
+  multiplyA(L, T, x, w);
+  rep.residual = rows.empty() ? 0.0 : selected(w + rt, rows).lpNorm<Eigen::Infinity>();
   return rep;
+}
+
+}  // namespace
+
+KinematicReport solveVelocityProblem(DynamicSystem& system, State& s, const KinematicOptions& opt) {
+  // Eq. (B.41): A_D v_D = -A_I v_I - b. x aliases s.v: the solve reads s.v
+  // only through x, and evaluates the terms before writing it.
+  return solveLinearLevel(system, s, &Terms::b, s.v, opt);
 }
 
 KinematicReport solveAccelerationProblem(DynamicSystem& system, const State& s,
                                          Eigen::VectorXd& vdot, const KinematicOptions& opt) {
-  const BlockLayout& L = system.layout();
-  if (vdot.size() != L.nv()) vdot.setZero(L.nv());
-  const Partition P = partition(L.nv(), opt.independent);
-  Terms T;
-  T.resize(L);
-  system.evaluate(s.t, s.q, s.v, eval::kJacobian | eval::kVelocity, T);
-  const std::vector<int> rows = selectRows(L, T, false);
-  Sparse AD, AI;
-  split(L, T, rows, P, AD, AI);
+  if (vdot.size() != system.layout().nv()) vdot.setZero(system.layout().nv());
   // Eq. (B.44): A_D vdot_D = -A_I vdot_I - gamma.
-  const Eigen::VectorXd rhs = -(AI * gather(vdot, P, false)) - selected(T.gamma, rows);
-  KinematicReport rep;
-  rep.equations = static_cast<int>(rows.size());
-  rep.unknowns = P.n_dep;
-  const Eigen::VectorXd ad = leastSquares(AD, rhs, opt.rank_threshold, rep.rank);
-  scatterDependent(ad, P, vdot);
-  Eigen::VectorXd w(L.m);
-  multiplyA(L, T, vdot, w);
-  rep.residual = rows.empty() ? 0.0 : selected(w + T.gamma, rows).lpNorm<Eigen::Infinity>();
-  return rep;
+  return solveLinearLevel(system, s, &Terms::gamma, vdot, opt);
 }
 
 }  // namespace rover::mbd

@@ -1,5 +1,7 @@
 #include "rover/optimize/loads/MultipassAnalysis.hpp"
 
+#include "rover/optimize/GoldenSection.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -43,27 +45,6 @@ SourceOptimum solveSource(const LoadProblem& p, bool try_kkt) {
   return s;
 }
 
-/// Golden-section maximum of f on [a, b] (f unimodal there); returns the argmax.
-double goldenMax(const std::function<double(double)>& f, double a, double b, int iterations) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
-  for (int it = 0; it < iterations; ++it) {
-    if (f1 < f2) {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + g * (b - a);
-      f2 = f(x2);
-    } else {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - g * (b - a);
-      f1 = f(x1);
-    }
-  }
-  return 0.5 * (a + b);
-}
 
 }  // namespace
 
@@ -91,7 +72,7 @@ MultipassAnalysis analyzeMultipass(const MultipassCase& c) {
     a.fit_line = lineFamily(a.fitted_problem, a.fit.ipopt.normal_loads, c.family_t);
     a.model_line = lineFamily(a.model_problem, a.model.ipopt.normal_loads, c.family_t);
     const auto& x = a.model.ipopt.normal_loads;
-    a.model_line_peak_t = goldenMax(
+    a.model_line_peak_t = goldenSectionMax(
         [&](double t) {
           const auto f = lineFamily(a.model_problem, x, {t});
           return f.empty() ? -HUGE_VAL : f.front().total_drawbar_pull;
@@ -116,7 +97,7 @@ MultipassAnalysis analyzeMultipass(const MultipassCase& c) {
         const auto e = nfdEnvelope(a.model_problem, {std::max(0.0, eta)}, c.envelope_samples);
         return std::isnan(e.front().best_total) ? -HUGE_VAL : e.front().best_total;
       };
-      const double eta = hi > lo ? goldenMax(envelopeAt, lo, hi, 40) : lo;
+      const double eta = hi > lo ? goldenSectionMax(envelopeAt, lo, hi, 40) : lo;
       const EnvelopePoint peak = nfdEnvelope(a.model_problem, {eta}, c.envelope_samples).front();
       a.envelope_peak_nfd_sample = eta / to_population;
       a.envelope_peak_total = peak.best_total;

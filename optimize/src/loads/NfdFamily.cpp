@@ -1,5 +1,7 @@
 #include "rover/optimize/loads/NfdFamily.hpp"
 
+#include "rover/optimize/GoldenSection.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -107,25 +109,7 @@ std::vector<EnvelopePoint> nfdEnvelope(const LoadProblem& problem, const std::ve
           const double v = total(problem, loadsAt(rho, ph));
           return std::isnan(v) ? -std::numeric_limits<double>::infinity() : sign * v;
         };
-        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-        double a = phi - dphi, b = phi + dphi;
-        double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
-        for (int it = 0; it < 60; ++it) {
-          if (f1 < f2) {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = f(x2);
-          } else {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = f(x1);
-          }
-        }
-        const double cand = 0.5 * (a + b), fc = f(cand);
+        const double cand = goldenSectionMax(f, phi - dphi, phi + dphi, 60), fc = f(cand);
         if (fc > sign * value) {
           phi = cand;
           value = sign * fc;

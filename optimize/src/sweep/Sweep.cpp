@@ -17,6 +17,14 @@ Dimension texts(std::string name, const std::vector<std::string>& values) {
   return {std::move(name), std::vector<Value>(values.begin(), values.end())};
 }
 
+std::vector<double> decimalSteps(double first, double step, std::size_t count) {
+  std::vector<double> v;
+  v.reserve(count);
+  for (std::size_t k = 0; k < count; ++k)
+    v.push_back(std::round((first + static_cast<double>(k) * step) * 1e9) / 1e9);
+  return v;
+}
+
 Dimension linspace(std::string name, double first, double last, std::size_t count) {
   if (count == 0) throw InputError("sweep dimension '" + name + "': a range needs at least one value");
   if (!std::isfinite(first) || !std::isfinite(last))

@@ -40,6 +40,11 @@ Dimension texts(std::string name, const std::vector<std::string>& values);
 /// (naming the dimension) when count == 0 or an end point is not finite.
 Dimension linspace(std::string name, double first, double last, std::size_t count);
 
+/// first, first + step, ..., `count` values, each rounded to 1e-9 so that
+/// a decimal grid reads as written (0.1 * 3 gives 0.3, not
+/// 0.30000000000000004) in parameter defaults and results files.
+std::vector<double> decimalSteps(double first, double step, std::size_t count);
+
 /// Bounds [lower, upper] of one Latin-hypercube dimension.
 struct Interval {
   std::string name;
