@@ -24,6 +24,7 @@ option(ROVER_SANITIZE "Build with address and undefined-behaviour sanitizers" OF
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RoverDependencies)
 include(RoverVersion)
+include(RoverModule)
 
 add_library(rover_warnings INTERFACE)
 target_compile_options(rover_warnings INTERFACE -Wall -Wextra)

@@ -86,12 +86,24 @@ static void BM_RoverLikeTree28(benchmark::State& state) {
 BENCHMARK(BM_RoverLikeTree28)->Unit(benchmark::kMicrosecond);
 
 // ---- stages of the rover step
-static void BM_StageEvaluate(benchmark::State& state) {
+// The rover-like tree at its initial state with room for its terms: what
+// every stage benchmark starts from.
+struct RoverTreeTerms {
   MultibodySystem sys;
-  buildRoverLikeTree(sys);
-  State s = sys.initialState();
+  State s;
   Terms t;
-  t.resize(sys.layout());
+  RoverTreeTerms() {
+    buildRoverLikeTree(sys);
+    s = sys.initialState();
+    t.resize(sys.layout());
+  }
+};
+
+static void BM_StageEvaluate(benchmark::State& state) {
+  RoverTreeTerms r;
+  MultibodySystem& sys = r.sys;
+  State& s = r.s;
+  Terms& t = r.t;
   for (auto _ : state) {
     sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
     benchmark::DoNotOptimize(t.A.data());
@@ -100,11 +112,10 @@ static void BM_StageEvaluate(benchmark::State& state) {
 BENCHMARK(BM_StageEvaluate)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageConstraintsOnly(benchmark::State& state) {
-  MultibodySystem sys;
-  buildRoverLikeTree(sys);
-  State s = sys.initialState();
-  Terms t;
-  t.resize(sys.layout());
+  RoverTreeTerms r;
+  MultibodySystem& sys = r.sys;
+  State& s = r.s;
+  Terms& t = r.t;
   for (auto _ : state) {
     sys.evaluate(s.t, s.q, s.v, eval::kPositions | eval::kJacobian | eval::kVelocity, t);
     benchmark::DoNotOptimize(t.A.data());
@@ -113,11 +124,10 @@ static void BM_StageConstraintsOnly(benchmark::State& state) {
 BENCHMARK(BM_StageConstraintsOnly)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageAssembleFactor(benchmark::State& state) {
-  MultibodySystem sys;
-  buildRoverLikeTree(sys);
-  State s = sys.initialState();
-  Terms t;
-  t.resize(sys.layout());
+  RoverTreeTerms r;
+  MultibodySystem& sys = r.sys;
+  State& s = r.s;
+  Terms& t = r.t;
   sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
   LeadMatrix L;
   L.analyze(sys.layout());
@@ -133,11 +143,10 @@ static void BM_StageAssembleFactor(benchmark::State& state) {
 BENCHMARK(BM_StageAssembleFactor)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageSolve(benchmark::State& state) {
-  MultibodySystem sys;
-  buildRoverLikeTree(sys);
-  State s = sys.initialState();
-  Terms t;
-  t.resize(sys.layout());
+  RoverTreeTerms r;
+  MultibodySystem& sys = r.sys;
+  State& s = r.s;
+  Terms& t = r.t;
   sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
   LeadMatrix L;
   L.analyze(sys.layout());
@@ -156,11 +165,10 @@ BENCHMARK(BM_StageSolve)->Unit(benchmark::kMicrosecond);
 // factored by SimplicialLDLT with the pattern analyzed once (values only per
 // iteration; the product is formed once, outside the timing).
 static void BM_StageEigenSimplicialLDLT(benchmark::State& state) {
-  MultibodySystem sys;
-  buildRoverLikeTree(sys);
-  State s = sys.initialState();
-  Terms t;
-  t.resize(sys.layout());
+  RoverTreeTerms r;
+  MultibodySystem& sys = r.sys;
+  State& s = r.s;
+  Terms& t = r.t;
   sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
   const Eigen::SparseMatrix<double> A = jacobianMatrix(sys.layout(), t);
   const Eigen::SparseMatrix<double> M = massMatrix(sys.layout(), t);

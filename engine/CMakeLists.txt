@@ -11,9 +11,4 @@ target_link_libraries(engine
 # No errno from libm: lets GCC fuse sin/cos into sincos and vectorize.
 target_compile_options(engine PRIVATE -fno-math-errno)
 
-file(GLOB ENGINE_APPS CONFIGURE_DEPENDS apps/*.cpp)
-foreach(app_src ${ENGINE_APPS})
-  get_filename_component(app ${app_src} NAME_WE)
-  add_executable(${app} ${app_src})
-  target_link_libraries(${app} PRIVATE engine CLI11::CLI11 rover_warnings)
-endforeach()
+rover_add_apps(engine)

@@ -12,9 +12,4 @@ target_link_libraries(optimize
   PUBLIC engine OpenMP::OpenMP_CXX
   PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads rover_warnings)
 
-file(GLOB OPTIMIZE_APPS CONFIGURE_DEPENDS apps/*.cpp)
-foreach(app_src ${OPTIMIZE_APPS})
-  get_filename_component(app ${app_src} NAME_WE)
-  add_executable(${app} ${app_src})
-  target_link_libraries(${app} PRIVATE optimize CLI11::CLI11 rover_warnings)
-endforeach()
+rover_add_apps(optimize)
