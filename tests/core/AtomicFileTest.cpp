@@ -2,14 +2,15 @@
 
 #include <filesystem>
 
+#include "TestTempDir.hpp"
 #include "rover/core/AtomicFile.hpp"
 
 using namespace rover;
 
 // Nothing appears at the target until commit(); an abandoned file leaves no trace.
 TEST(AtomicFile, CommitOrNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / "rover_atomic_test";
-  std::filesystem::remove_all(dir);
+  const rover::test::TestTempDir scratch("atomic");
+  const auto dir = scratch / "out";  // not created: AtomicFile makes the parent
   const auto target = dir / "out.csv";
   {
     AtomicFile f(target);

@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <filesystem>
 
+#include "TestTempDir.hpp"
 #include "Models.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/multibody/PostProcessing.hpp"
@@ -210,7 +211,8 @@ TEST(Recorder, WritesTheTimeHistoryAsCsv) {
     sim.step(s);
     rec.sample(s.t);
   }
-  const auto path = std::filesystem::temp_directory_path() / "rover_mbd_recorder_test.csv";
+  const rover::test::TestTempDir dir("recorder");
+  const auto path = dir / "recorder.csv";
   rec.writeCsv(path);
   const rover::CsvTable table = rover::CsvTable::read(path);
   ASSERT_EQ(table.rows().size(), 101u);
@@ -220,7 +222,6 @@ TEST(Recorder, WritesTheTimeHistoryAsCsv) {
   EXPECT_EQ(table.number(table.rows().back(), x), s.q[0]);  // round-trip numbers
   EXPECT_EQ(table.number(table.rows().back(), table.column("t_s")), s.t);
   EXPECT_EQ(rec.column("joint0.lambda1").back(), sim.lambda()[1]);
-  std::filesystem::remove(path);
 }
 
 // The 28-body, 183-equation rover-like tree: rank 168 (15 redundant
@@ -238,8 +239,10 @@ TEST(RoverLikeTree, IsRedundantAndObeysNewtonAsAWhole) {
   sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(jacobianMatrix(sys.layout(), t)));
   const Eigen::VectorXd sv = svd.singularValues();
+  // 183 equations on 168 velocities: full column rank means the wheel-rate
+  // locks drive every coordinate, and 183 - 168 = 15 equations are redundant.
+  ASSERT_EQ(sv.size(), 168);
   EXPECT_GT(sv[167], 1e-6 * sv[0]);
-  EXPECT_LT(sv[168], 1e-12 * sv[0]);
   Simulator sim(sys, FormulationOptions{}, IntegratorOptions{});
   sim.setWarningHandler([](const std::string& w) { ADD_FAILURE() << w; });
   double total_mass = 0.0;

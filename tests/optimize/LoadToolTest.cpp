@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "TestTempDir.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/optimize/loads/CurveFile.hpp"
 #include "rover/optimize/loads/QuadraticKkt.hpp"
@@ -33,10 +34,11 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("rover_load_tool_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+// One scratch directory per process (ctest runs each test in its own),
+// removed at exit.
+const fs::path& scratch() {
+  static const rover::test::TestTempDir dir("load_tool");
+  return dir.path();
 }
 
 /// Runs optimize_loads with `args` (already shell-quoted where needed).

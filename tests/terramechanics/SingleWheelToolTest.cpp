@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "TestTempDir.hpp"
 #include "rover/core/Csv.hpp"
 
 namespace {
@@ -16,9 +17,7 @@ struct Run {
   int status = -1;
   std::string out, err;
 };
-Run run(const std::string& args) {
-  const auto dir = std::filesystem::temp_directory_path() / "rover_single_wheel_test";
-  std::filesystem::create_directories(dir);
+Run run(const std::string& args, const rover::test::TestTempDir& dir) {
   const auto out = dir / "stdout", err = dir / "stderr";
   const std::string cmd = std::string(ROVER_BIN_DIR "/single_wheel ") + args + " >" + out.string() + " 2>" + err.string();
   Run r;
@@ -38,7 +37,8 @@ const std::string kSoilB = ROVER_SOURCE_DIR "/data/soils/B.toml";
 }  // namespace
 
 TEST(SingleWheelTool, ColumnsAndRows) {
-  const auto r = run("--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.2,0.5 --load 100,300 --passes 2");
+  const rover::test::TestTempDir dir("single_wheel");
+  const auto r = run("--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.2,0.5 --load 100,300 --passes 2", dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto t = rover::CsvTable::parse(r.out, "stdout");
   const std::vector<std::string> first = {"pass", "slip", "load_N", "sinkage_m", "theta1_rad", "drawbar_pull_N",
@@ -52,7 +52,8 @@ TEST(SingleWheelTool, ColumnsAndRows) {
 }
 
 TEST(SingleWheelTool, OverloadIsARowErrorWithStatusOne) {
-  const auto r = run("--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.5 --load 100,1e6");
+  const rover::test::TestTempDir dir("single_wheel");
+  const auto r = run("--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.5 --load 100,1e6", dir);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("cannot carry"), std::string::npos) << r.err;
   const auto t = rover::CsvTable::parse(r.out, "stdout");
@@ -60,8 +61,8 @@ TEST(SingleWheelTool, OverloadIsARowErrorWithStatusOne) {
 }
 
 TEST(SingleWheelTool, BadInputExitsTwoAndWritesNothing) {
-  const auto out = std::filesystem::temp_directory_path() / "rover_single_wheel_test" / "never.csv";
-  std::filesystem::remove(out);
+  const rover::test::TestTempDir dir("single_wheel");
+  const auto out = dir / "never.csv";
   const std::string base = " --radius 0.175 --width 0.15 --slip 0.5 --load 100 --out " + out.string();
   for (const std::string& args :
        {"--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.5 --load 100 --bogus 1 --out " + out.string(),
@@ -69,7 +70,7 @@ TEST(SingleWheelTool, BadInputExitsTwoAndWritesNothing) {
         "--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 1.5 --load 100",
         "--soil " + kSoilB + " --radius 0.175 --width 0.15 --slip 0.5 --load -3",
         "--soil " + kSoilB + base + " --model wrong"}) {
-    const auto r = run(args);
+    const auto r = run(args, dir);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_TRUE(r.out.empty()) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
@@ -78,10 +79,10 @@ TEST(SingleWheelTool, BadInputExitsTwoAndWritesNothing) {
 }
 
 TEST(SingleWheelTool, BadSoilFileNamesFileLineAndField) {
-  const auto dir = std::filesystem::temp_directory_path() / "rover_single_wheel_test";
+  const rover::test::TestTempDir dir("single_wheel");
   const auto soil = dir / "bad_soil.toml";
   std::ofstream(soil) << "name = \"x\"\nn = 1.0\nc = 1.0\nphi_deg = 30.0\nk_c = 1.0\nk_phi = -5.0\nK = 0.01\n";
-  const auto r = run("--soil " + soil.string() + " --radius 0.175 --width 0.15 --slip 0.5 --load 100");
+  const auto r = run("--soil " + soil.string() + " --radius 0.175 --width 0.15 --slip 0.5 --load 100", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(soil.string() + ":6: field 'k_phi'"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "TestTempDir.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
@@ -36,9 +37,7 @@ const ThesisSoil kThesis[] = {
 };
 std::string dataDir() { return ROVER_SOURCE_DIR "/data/soils/"; }
 
-std::string writeTemp(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::temp_directory_path() / "rover_soil_tests";
-  std::filesystem::create_directories(dir);
+std::string writeTemp(const rover::test::TestTempDir& dir, const std::string& name, const std::string& text) {
   auto p = dir / name;
   std::ofstream(p) << text;
   return p.string();
@@ -69,7 +68,8 @@ std::string edit(const std::string& key, const std::string& replacement) {
 }
 
 void expectInputError(const std::string& text, int line, const std::string& field) {
-  const auto path = writeTemp("bad.toml", text);
+  const rover::test::TestTempDir dir("soil_file");
+  const auto path = writeTemp(dir, "bad.toml", text);
   try {
     loadSoil(path);
     FAIL() << "expected InputError for field " << field;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "TestTempDir.hpp"
 #include "rover/core/Error.hpp"
 #include <Eigen/LU>
 
@@ -57,8 +58,7 @@ TEST(Terrain, HeightFieldIsExactOnBilinearSurfaces) {
 }
 
 TEST(Terrain, HeightFieldFileAndItsErrors) {
-  const auto dir = std::filesystem::temp_directory_path() / "rover_terrain_test";
-  std::filesystem::create_directories(dir);
+  const rover::test::TestTempDir dir("terrain");
   const auto good = dir / "good.csv";
   std::ofstream(good) << "# test grid\nx0_m,y0_m,dx_m,dy_m,nx,ny\n0,0,1,1,3,2\n0,0.1,0.2\n0.3,0.4,0.5\n";
   const auto hf = loadHeightField(good);
