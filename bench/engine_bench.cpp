@@ -86,49 +86,43 @@ static void BM_RoverLikeTree28(benchmark::State& state) {
 BENCHMARK(BM_RoverLikeTree28)->Unit(benchmark::kMicrosecond);
 
 // ---- stages of the rover step
-// The rover-like tree at its initial state with room for its terms: what
-// every stage benchmark starts from.
-struct RoverTreeTerms {
+// The rover-like tree at its initial state with all its terms evaluated:
+// what every stage benchmark starts from.
+struct RoverTree {
   MultibodySystem sys;
   State s;
   Terms t;
-  RoverTreeTerms() {
+  RoverTree() {
     buildRoverLikeTree(sys);
     s = sys.initialState();
     t.resize(sys.layout());
+    evaluate(eval::kAll);
   }
+  void evaluate(unsigned what) { sys.evaluate(s.t, s.q, s.v, what, t); }
 };
 
 static void BM_StageEvaluate(benchmark::State& state) {
-  RoverTreeTerms r;
-  MultibodySystem& sys = r.sys;
-  State& s = r.s;
-  Terms& t = r.t;
+  RoverTree r;
   for (auto _ : state) {
-    sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
-    benchmark::DoNotOptimize(t.A.data());
+    r.evaluate(eval::kAll);
+    benchmark::DoNotOptimize(r.t.A.data());
   }
 }
 BENCHMARK(BM_StageEvaluate)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageConstraintsOnly(benchmark::State& state) {
-  RoverTreeTerms r;
-  MultibodySystem& sys = r.sys;
-  State& s = r.s;
-  Terms& t = r.t;
+  RoverTree r;
   for (auto _ : state) {
-    sys.evaluate(s.t, s.q, s.v, eval::kPositions | eval::kJacobian | eval::kVelocity, t);
-    benchmark::DoNotOptimize(t.A.data());
+    r.evaluate(eval::kPositions | eval::kJacobian | eval::kVelocity);
+    benchmark::DoNotOptimize(r.t.A.data());
   }
 }
 BENCHMARK(BM_StageConstraintsOnly)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageAssembleFactor(benchmark::State& state) {
-  RoverTreeTerms r;
-  MultibodySystem& sys = r.sys;
-  State& s = r.s;
-  Terms& t = r.t;
-  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  RoverTree r;
+  const MultibodySystem& sys = r.sys;
+  const Terms& t = r.t;
   LeadMatrix L;
   L.analyze(sys.layout());
   Eigen::VectorXd alpha = Eigen::VectorXd::Constant(sys.layout().m, 1e5);
@@ -143,11 +137,9 @@ static void BM_StageAssembleFactor(benchmark::State& state) {
 BENCHMARK(BM_StageAssembleFactor)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 static void BM_StageSolve(benchmark::State& state) {
-  RoverTreeTerms r;
-  MultibodySystem& sys = r.sys;
-  State& s = r.s;
-  Terms& t = r.t;
-  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  RoverTree r;
+  const MultibodySystem& sys = r.sys;
+  const Terms& t = r.t;
   LeadMatrix L;
   L.analyze(sys.layout());
   Eigen::VectorXd alpha = Eigen::VectorXd::Constant(sys.layout().m, 1e5);
@@ -165,11 +157,9 @@ BENCHMARK(BM_StageSolve)->Unit(benchmark::kMicrosecond);
 // factored by SimplicialLDLT with the pattern analyzed once (values only per
 // iteration; the product is formed once, outside the timing).
 static void BM_StageEigenSimplicialLDLT(benchmark::State& state) {
-  RoverTreeTerms r;
-  MultibodySystem& sys = r.sys;
-  State& s = r.s;
-  Terms& t = r.t;
-  sys.evaluate(s.t, s.q, s.v, eval::kAll, t);
+  RoverTree r;
+  const MultibodySystem& sys = r.sys;
+  const Terms& t = r.t;
   const Eigen::SparseMatrix<double> A = jacobianMatrix(sys.layout(), t);
   const Eigen::SparseMatrix<double> M = massMatrix(sys.layout(), t);
   const Eigen::SparseMatrix<double> L0 = M + 1e5 * Eigen::SparseMatrix<double>(A.transpose() * A);
