@@ -10,6 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=build/release/bin
+[ -x "$BIN/single_wheel" ] || { echo "thesis_curves_table: $BIN/single_wheel not found; run scripts/build.sh first" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for soil in A B; do
