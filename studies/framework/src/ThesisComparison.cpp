@@ -1,0 +1,37 @@
+#include "rover/studies/ThesisComparison.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "rover/core/AtomicFile.hpp"
+#include "rover/core/Csv.hpp"
+
+namespace rover::study {
+
+ThesisComparisonRow trendRow(std::string item, bool holds_in_ours, const std::string& what_was_compared) {
+  return {std::move(item), 1.0, holds_in_ours ? 1.0 : 0.0, "-", "trend: " + what_was_compared};
+}
+
+ThesisComparisonRow calibrationRow(std::string item, double thesis_value, double our_value, std::string unit,
+                                   const std::string& note) {
+  return {std::move(item), thesis_value, our_value, std::move(unit),
+          note.empty() ? std::string("calibration target") : "calibration target; " + note};
+}
+
+double relativeDifference(double thesis_value, double our_value) {
+  if (!std::isfinite(thesis_value) || !std::isfinite(our_value) || thesis_value == 0.0) return std::nan("");
+  return (our_value - thesis_value) / std::abs(thesis_value);
+}
+
+void writeThesisComparison(const std::filesystem::path& file, const std::vector<ThesisComparisonRow>& rows) {
+  std::ostringstream out;
+  writeCsvRow(out, {"item", "thesis_value", "our_value", "unit", "relative_difference", "note"});
+  for (const auto& r : rows) {
+    const double rel = relativeDifference(r.thesis_value, r.our_value);
+    writeCsvRow(out, {csvField(r.item), formatNumber(r.thesis_value), formatNumber(r.our_value), csvField(r.unit),
+                      std::isfinite(rel) ? formatNumber(rel) : std::string(), csvField(r.note)});
+  }
+  writeFileAtomic(file, out.str());
+}
+
+}  // namespace rover::study
