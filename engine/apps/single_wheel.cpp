@@ -94,7 +94,10 @@ int main(int argc, char** argv) {
       if (s < -1.0 || s > 1.0) throw InputError("--slip: " + formatNumber(s) + " is outside [-1, 1]");
     for (double w : loads) checkRange("--load", w, 0.1, 1e5, "N");
     if (!out_file.empty()) checkOutputFile("--out", out_file);
-    const Soil untouched = loadSoil(soilPath(soil_file));
+    // The width is known here: k_c/b + k_phi > 0 (Eq. 3.11) is checked at
+    // the line of k_c, as identify_soil does (a negative k_c is admissible).
+    const double widths[] = {width};
+    const Soil untouched = loadSoil(soilPath(soil_file), widths);
     // Validate every pass's soil before writing anything (K must stay positive).
     for (int p = 1; p <= passes; ++p)
       for (double s : slips) multipassSoil(untouched, p - 1, s);

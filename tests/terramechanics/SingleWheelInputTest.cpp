@@ -118,3 +118,30 @@ TEST(SingleWheelInput, SoilsByNameAsInTheStudiesAndADirectoryIsNotASoil) {
   EXPECT_NE(directory.err.find("is a directory, not a soil file"), std::string::npos) << directory.err;
   EXPECT_TRUE(directory.out.empty());
 }
+
+// A negative k_c is admissible only while k_c/b + k_phi > 0 (Eq. 3.11) for
+// the wheel width in use: single_wheel knows the width, so it checks it where
+// the soil is read (file and line of k_c), before anything is written.
+TEST(SingleWheelInput, NegativeKcIsCheckedAgainstTheWheelWidth) {
+  const rover::test::TestTempDir dir("single_wheel_kc");
+  const auto soil = dir / "negative_kc.toml";
+  {
+    std::ofstream f(soil);
+    f << "name = \"negative k_c\"\nn = 1.0\nc = 800.0\nphi_deg = 30.0\nk_c = -30000.0\nk_phi = 400000.0\nK = 0.015\n";
+  }
+  const auto out = dir / "never.csv";
+  // -k_c/k_phi = 0.075 m: a 0.05 m wide wheel carries no load, a 0.15 m one does.
+  const auto bad = run("--soil " + soil.string() + " --radius 0.175 --width 0.05 --slip 0.2 --load 100 --out " +
+                           out.string(),
+                       dir);
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find(soil.string() + ":5: field 'k_c'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("b > -k_c/k_phi = 0.075 m"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out));
+  const auto good = run("--soil " + soil.string() + " --radius 0.175 --width 0.15 --slip 0.2 --load 100 --out " +
+                            out.string(),
+                        dir);
+  EXPECT_EQ(good.status, 0) << good.err;
+  EXPECT_TRUE(fs::exists(out));
+}

@@ -180,13 +180,19 @@ TEST(SoilFiles, NonFiniteAndImplausibleValuesAreRejectedWhereRead) {
   }
   expectInputError(edit("k_phi", "k_phi = 1e308"), 7, "k_phi", "must be in [0, 1e+12]");
   expectInputError(edit("k_c", "k_c = -1e300"), 6, "k_c", "must be in [-1e+11, 1e+11]");
-  expectInputError(edit("n", "n = 7.0"), 3, "n", "must be in (0, 3]");
+  expectInputError(edit("n", "n = 7.0"), 3, "n", "must be in [0.01, 3]");
+  // Lower bounds catch unit slips (K in mm written as m reads 1e3 too large;
+  // in um as mm, 1e-6): a vanishing K or n is not a soil.
+  expectInputError(edit("n", "n = 1e-300"), 3, "n", "must be in [0.01, 3]");
+  expectInputError(edit("K", "K = 1e-300"), 8, "K", "must be in [1e-05, 1]");
   expectInputError(edit("c", "c = 5e6"), 4, "c", "must be in [0, 1e+06]");
-  expectInputError(edit("K", "K = 2.0"), 8, "K", "must be in (0, 1]");
+  expectInputError(edit("K", "K = 2.0"), 8, "K", "must be in [1e-05, 1]");
   expectInputError(std::string(kGood) + "[multipass]\nk3 = 50.0\n", 10, "multipass.k3", "must be in [0, 10]");
   // The largest values of the ranges themselves are accepted.
   EXPECT_NO_THROW(parseSoil(edit("k_phi", "k_phi = 1e12"), "inline"));
   EXPECT_NO_THROW(parseSoil(edit("n", "n = 3.0"), "inline"));
+  EXPECT_NO_THROW(parseSoil(edit("K", "K = 1e-5"), "inline"));
+  EXPECT_NO_THROW(parseSoil(edit("n", "n = 0.01"), "inline"));
 }
 
 // A negative k_c (as least-squares pressure-sinkage fits give) is accepted

@@ -25,7 +25,7 @@ void requireInRange(double v, const std::string& source, const char* field, doub
 
 void validateSoil(const Soil& s, const std::string& source) {
   const SoilRanges R;
-  requireInRange(s.n, source, "n", 0.0, R.n_max, true, "sinkage exponent");
+  requireInRange(s.n, source, "n", R.n_min, R.n_max, false, "sinkage exponent");
   requireInRange(s.c, source, "c", 0.0, R.c_max, false, "cohesion");
   if (!std::isfinite(s.phi)) throw InputError(source, 0, "phi_deg", "friction angle must be finite");
   if (!(s.phi >= 0.0 && s.phi < kPi / 2))
@@ -41,9 +41,9 @@ void validateSoil(const Soil& s, const std::string& source) {
                      "a negative k_c needs k_phi > 0 (k_c/b + k_phi > 0 must hold for some width b), got k_c = " +
                          formatNumber(s.k_c) + ", k_phi = " + formatNumber(s.k_phi));
   if (!(s.k_c > 0.0 || s.k_phi > 0.0)) throw InputError(source, 0, "k_phi", "k_c and k_phi cannot both be zero");
-  requireInRange(s.K, source, "K", 0.0, R.K_max, true, "shear deformation modulus");
+  requireInRange(s.K, source, "K", R.K_min, R.K_max, false, "shear deformation modulus");
   requireInRange(s.c_z, source, "c_z", 0.0, R.c_z_max, false, "damping");
-  requireInRange(s.K_y, source, "K_y", 0.0, R.K_max, false, "lateral shear modulus (0 = same as K)");
+  if (s.K_y != 0.0) requireInRange(s.K_y, source, "K_y", R.K_min, R.K_max, false, "lateral shear modulus (0 = same as K)");
   requireInRange(s.density_kg_m3, source, "density_kg_m3", 0.0, 1e5, true, "density");
   const auto& p = s.stress_peak;
   requireInRange(p.a0, source, "stress_peak.a0", 0.0, 1.0, false, "a0");

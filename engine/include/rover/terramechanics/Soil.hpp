@@ -77,11 +77,13 @@ constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
 /// unit slips and typos such as k_phi = 1e308 at the reader instead of a late
 /// failure inside a solver. The README (Conventions, soil files) lists them.
 struct SoilRanges {
-  double n_max = 3.0;              ///< n in (0, 3]
+  double n_min = 0.01;             ///< n in [0.01, 3]: published n are 0.2-1.6; below 0.01 p ~ z^n is a step
+  double n_max = 3.0;
   double c_max = 1e6;              ///< c in [0, 1 MPa]
   double k_c_abs_max = 1e11;       ///< k_c in [-1e11, 1e11] N/m^(n+1)
   double k_phi_max = 1e12;         ///< k_phi in [0, 1e12] N/m^(n+2)
-  double K_max = 1.0;              ///< K in (0, 1] m
+  double K_min = 1e-5;             ///< K in [1e-5, 1] m: published K are 1e-3-5e-2 m; 1e-5 m is a unit slip (mm for m)
+  double K_max = 1.0;
   double c_z_max = 1e7;            ///< c_z in [0, 1e7] N s/m
   double multipass_max = 10.0;     ///< k1 in (0, 10], k2, k3 in [0, 10]
 };
