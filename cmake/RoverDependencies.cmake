@@ -47,6 +47,17 @@ else()
 endif()
 rover_require(ROVER_BOOST_MATH_FOUND "Boost.Math 1.74 (boost/math/distributions/students_t.hpp)" libboost-math-dev)
 
+# kainjow/mustache (header-only): the templates of the HTML study report
+# (studies/framework/src/StudyReport.cpp), in place of hand-written HTML
+# assembly with its own escaping.
+find_path(ROVER_MUSTACHE_INCLUDE kainjow/mustache.hpp)
+if(ROVER_MUSTACHE_INCLUDE)
+  set(ROVER_MUSTACHE_FOUND ON)
+else()
+  set(ROVER_MUSTACHE_FOUND OFF)
+endif()
+rover_require(ROVER_MUSTACHE_FOUND "kainjow Mustache (kainjow/mustache.hpp)" libkainjow-mustache-dev)
+
 find_package(OpenMP QUIET COMPONENTS CXX)
 rover_require(OpenMP_CXX_FOUND "OpenMP (GCC libgomp)" g++)
 

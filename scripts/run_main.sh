@@ -62,4 +62,7 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
 for s in alpha_optimum com_optimum; do study $s --quiet; done
 echo "   NLopt optima: $OUT/alpha_optimum/results.csv, $OUT/com_optimum/results.csv"
 
-printf '\nAll results under %s/ (results.csv, meta.json and plots per study).\n' "$OUT"
+section "Browsable report"
+"$BIN/studies" report "$OUT" | sed 's/^/   /'
+
+printf '\nAll results under %s/ (results.csv, meta.json and plots per study); open %s/index.html in a browser.\n' "$OUT" "$OUT"

@@ -17,6 +17,8 @@ PACKAGES=(
   nlohmann-json3-dev                     # JSON for meta.json / fit.json
   libopenmpi-dev openmpi-bin             # optional MPI sweep runner
   gnuplot-nox                            # plots (PNG/SVG)
+  libkainjow-mustache-dev                # Mustache templates of the HTML study report
+  chromium                               # headless browser test of the HTML report
 )
 
 missing=()

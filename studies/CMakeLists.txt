@@ -16,6 +16,7 @@ target_include_directories(studies_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(studies_framework
   PUBLIC optimize engine nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus rover_warnings)
+target_include_directories(studies_framework SYSTEM PRIVATE ${ROVER_MUSTACHE_INCLUDE})
 target_compile_definitions(studies_framework PRIVATE
   ROVER_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
   ROVER_STUDIES_HAVE_MPI=$<BOOL:${ROVER_HAVE_MPI}>)

@@ -3,9 +3,14 @@
 //
 //   studies           the table
 //   studies --names   the names only, one per line (for scripts)
+//   studies report [RESULTS_DIR]
+//                     RESULTS_DIR/index.html and a report.html per study folder
+//                     (default results/), from the result files alone
 #include <iostream>
 #include <string_view>
 
+#include "rover/core/Error.hpp"
+#include "rover/studies/StudyReport.hpp"
 #include "rover/studies/StudyRunner.hpp"
 
 int main(int argc, char** argv) {
@@ -16,8 +21,27 @@ int main(int argc, char** argv) {
   }
   if (arg == "--help" || arg == "-h") {
     std::cout << "studies: lists the predefined studies.\n  studies          table of name, thesis figure/table "
-                 "and purpose\n  studies --names  names only\n";
+                 "and purpose\n  studies --names  names only\n  studies report [RESULTS_DIR]\n"
+                 "                   writes RESULTS_DIR/index.html and RESULTS_DIR/<study>/report.html "
+                 "(default: results)\n";
     return 0;
+  }
+  if (arg == "report") {
+    if (argc > 3) {
+      std::cerr << "studies: error: report takes one results folder, got " << argc - 2 << " arguments\n";
+      return 2;
+    }
+    try {
+      const auto pages = rover::study::writeResultsReport(argc > 2 ? argv[2] : "results");
+      std::cout << "report: " << pages.front().string() << " (" << pages.size() - 1 << " study pages)\n";
+      return 0;
+    } catch (const rover::InputError& e) {
+      std::cerr << "studies: error: " << e.what() << '\n';
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "studies: error: " << e.what() << '\n';
+      return 1;
+    }
   }
   if (!arg.empty()) {
     std::cerr << "studies: error: unknown argument '" << arg << "' (see --help)\n";

@@ -256,6 +256,12 @@ nlohmann::ordered_json baseMeta(const Study& study, const Prepared& p) {
   m["provenance"] = p.provenance;
   m["inputs"] = p.inputs;
   m["parameters"] = p.params.toJson();
+  // Units and meanings beside the values, so that a report drawn from the
+  // result files alone (StudyReport.hpp) can show them.
+  nlohmann::ordered_json param_info = nlohmann::ordered_json::object();
+  for (const auto& spec : p.params.specs())
+    param_info[spec.name()] = {{"unit", spec.unit()}, {"meaning", spec.meaning()}, {"origin", spec.origin()}};
+  m["parameter_info"] = param_info;
   m["columns"] = p.layout->columns();
   m["points"] = p.plan.sweep.size();
   return m;
