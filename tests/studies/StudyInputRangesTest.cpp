@@ -176,12 +176,13 @@ TEST(StudyInputRanges, OutputPathsThatCannotBeWrittenExitTwoBeforeAnyComputation
   cases.push_back({clash, (clash / "meta.json").string() + " is a directory where the run writes a file"});
 
   for (const auto& [out, expect] : cases) {
-    // sleep_ms makes a run that computed anything take seconds.
-    const auto r = runTool({quad, "--out", out.string(), "--set", "sleep_ms=1000"}, base / "log");
+    // sleep_ms makes a run that computed anything take 5 s or more; a check
+    // made first returns in milliseconds (2 s of margin for a loaded machine).
+    const auto r = runTool({quad, "--out", out.string(), "--set", "sleep_ms=5000"}, base / "log");
     EXPECT_EQ(r.status, 2) << out << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1u) << r.err;
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
-    EXPECT_LT(r.seconds, 1.0) << "failed only after computing";
+    EXPECT_LT(r.seconds, 2.0) << "failed only after computing";
     EXPECT_TRUE(r.out.empty());
   }
   EXPECT_EQ(readFile(file), "precious\n");

@@ -272,7 +272,8 @@ TEST(StudyReport, HeadlessChromiumRendersThePagesWithoutConsoleMessages) {
                                   {f.dir / "single wheel" / "report.html", 0, 1, 2, 0}};
   for (const auto& e : pages) {
     const fs::path profile = scratch("chromium_profile");
-    Child c({browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions",
+    Child c({browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+             "--disable-extensions",
              "--user-data-dir=" + profile.string(), "--enable-logging=stderr", "--v=0", "--virtual-time-budget=5000",
              "--dump-dom", "file://" + e.page.string()},
             profile / "run", {"HOME=" + profile.string()});

@@ -78,10 +78,15 @@ TEST(SingleWheelInput, OutputThatCannotBeAFileExitsTwoBeforeComputing) {
   fs::create_directories(existing);
   const auto file = dir / "a_file";
   std::ofstream(file) << "keep\n";
-  // 4000 loads on 3 passes take seconds: a failure after computing shows in the time.
+  // 9 slips x 8000 loads on 3 passes take seconds (9.3 s measured on a
+  // loaded 2-core machine, where 2 x 4000 took 0.7 s: too close to the
+  // bound to tell computing from checking first): a failure
+  // after computing shows in the time, while a check made first returns in
+  // milliseconds.
   std::string loads = "1";
-  for (int k = 2; k <= 4000; ++k) loads.append(",").append(std::to_string(k % 500 + 1));
-  const std::string wheel = " --radius 0.175 --width 0.15 --slip 0.2,0.4 --passes 3 --load " + loads;
+  for (int k = 2; k <= 8000; ++k) loads.append(",").append(std::to_string(k % 500 + 1));
+  const std::string wheel =
+      " --radius 0.175 --width 0.15 --slip 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9 --passes 3 --load " + loads;
   for (const auto& [out, expect] :
        std::vector<std::pair<std::string, std::string>>{{existing.string(), existing.string() + ": is a directory"},
                                                         {(file / "x.csv").string(), file.string() + " is not a directory"},
