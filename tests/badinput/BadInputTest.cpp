@@ -128,6 +128,7 @@ struct StudyParams {
 };
 
 const std::vector<StudyParams> kStudies{
+    {"actuator_design", "actuator_force", "step_height", "rover"},
     {"alpha_optimum", "accelerations", "alpha_bounds", "rovers"},
     {"alpha_sweep", "alphas", "alphas", "rover"},
     {"com_optimum", "accelerations", "", "rovers"},

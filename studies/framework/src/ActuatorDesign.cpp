@@ -135,6 +135,11 @@ MechanismPose solveMechanism(const ActuatorGeometry& g, double theta, double for
   const BodyKinematics& kr = data->kinematics(rod);
   const auto& prismatic = dynamic_cast<const PrismaticJoint&>(sys.constraint(slide));
   out.length = (C - B).norm() + prismatic.displacement(kc, kr);
+  // With B on C the actuator has no line of action and the cylinder's angle
+  // is undetermined (the loop's Jacobian loses rank): no trustworthy answer.
+  if (!(out.length > 1e-6))
+    throw ComputationError("actuator sub-mechanism: the actuator ends coincide at bogie angle " +
+                           formatNumber(theta) + " rad (L = " + formatNumber(out.length) + " m)");
   const Vec3 e = kc.toWorld(axis);  // the cylinder frame is W at the design pose
   out.cylinder_angle = std::atan2(e.y(), e.x());
   // Slide rate of the rod in the cylinder along the cylinder's axis: the rod
