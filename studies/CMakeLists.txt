@@ -56,8 +56,13 @@ foreach(name ${ROVER_PREDEFINED_STUDIES})
   target_link_libraries(studies PRIVATE study_${name})
 endforeach()
 
+# `chapter4_table [results]`: the README's "Chapter 4 reproduced" table from
+# every results/<study>/thesis_comparison.csv (scripts/update_chapter4_table.sh).
+add_executable(chapter4_table framework/main/Chapter4TableMain.cpp)
+target_link_libraries(chapter4_table PRIVATE studies_framework rover_warnings)
+
 # `studies_mpi <study> ...`: any study over MPI ranks (Open MPI, optional).
-set(ROVER_STUDY_TARGETS studies ${ROVER_ALL_STUDIES})
+set(ROVER_STUDY_TARGETS studies chapter4_table ${ROVER_ALL_STUDIES})
 if(ROVER_HAVE_MPI)
   add_executable(studies_mpi framework/main/MpiMain.cpp)
   target_link_libraries(studies_mpi PRIVATE studies_framework MPI::MPI_CXX rover_warnings)

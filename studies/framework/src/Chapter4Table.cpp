@@ -1,0 +1,93 @@
+#include "rover/studies/Chapter4Table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "rover/core/Csv.hpp"
+#include "rover/core/Error.hpp"
+
+namespace rover::study {
+
+namespace {
+
+double numberOrNan(const CsvTable& t, const CsvRow& row, std::size_t col) {
+  const std::string& f = row.fields[col];
+  if (f == "nan" || f == "-nan") return std::nan("");
+  return t.number(row, col);
+}
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string significant(double x) {
+  if (!std::isfinite(x)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+bool isTrend(const ThesisComparisonRow& r) { return r.note.rfind("trend:", 0) == 0; }
+
+std::string yesNo(double x) {
+  if (!std::isfinite(x)) return "n/a";
+  return x == 1.0 ? "yes" : x == 0.0 ? "no" : significant(x);
+}
+
+}  // namespace
+
+std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file) {
+  const CsvTable t = CsvTable::read(file);
+  const std::size_t item = t.column("item"), thesis = t.column("thesis_value"), ours = t.column("our_value"),
+                    unit = t.column("unit"), note = t.column("note");
+  (void)t.column("relative_difference");  // recomputed from the two values: one definition (ThesisComparison.hpp)
+  std::vector<ThesisComparisonRow> rows;
+  for (const CsvRow& r : t.rows())
+    rows.push_back({r.fields[item], numberOrNan(t, r, thesis), numberOrNan(t, r, ours), r.fields[unit], r.fields[note]});
+  return rows;
+}
+
+std::vector<StudyComparison> readChapter4Results(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir.string() + ": not a directory (expected results/<study>/...)");
+  std::vector<StudyComparison> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const fs::path f = e.path() / "thesis_comparison.csv";
+    if (e.is_directory() && fs::is_regular_file(f)) out.push_back({e.path().filename().string(), readThesisComparison(f)});
+  }
+  if (out.empty()) throw InputError(dir.string() + ": no <study>/thesis_comparison.csv in it");
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.study < b.study; });
+  return out;
+}
+
+std::string chapter4Table(const std::vector<StudyComparison>& studies) {
+  std::ostringstream s;
+  s << "| study | item | thesis | ours | unit | relative difference | note |\n";
+  s << "|---|---|---|---|---|---|---|\n";
+  for (const auto& st : studies)
+    for (const auto& r : st.rows) {
+      const bool trend = isTrend(r);
+      std::string rel;
+      const double d = relativeDifference(r.thesis_value, r.our_value);
+      if (!trend && std::isfinite(d)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%+.1f %%", 100.0 * d);
+        rel = buf;
+      }
+      s << "| `" << escape(st.study) << "` | " << escape(r.item) << " | "
+        << (trend ? yesNo(r.thesis_value) : significant(r.thesis_value)) << " | "
+        << (trend ? yesNo(r.our_value) : significant(r.our_value)) << " | " << escape(r.unit) << " | " << rel << " | "
+        << escape(r.note) << " |\n";
+    }
+  return s.str();
+}
+
+}  // namespace rover::study
