@@ -53,10 +53,23 @@ Setup load(const study::Parameters& p) {
   s.file = study::dataFile("rovers", p.text("rover"), ".toml");
   const description::RoverDescription d = description::readRoverDescription(s.file);
   s.actuator = ch4::actuatorFromDescription(d, p.text("actuator"));
+  const std::string& placement = p.text("placement");
+  if (placement == "mirrored") {
+    // The other reading of Fig. 4.21a: C and B on the front side of the pivot
+    // (C towards the front bogie-arm joint), a, b, c, d unchanged.
+    s.actuator.C.x() = -s.actuator.C.x();
+    s.actuator.B.x() = -s.actuator.B.x();
+  } else if (placement != "rcp") {
+    throw InputError("parameter 'placement': '" + placement + "' is neither 'rcp' nor 'mirrored'");
+  }
   s.climb = ch4::climbFromDescription(d, p.number("step_height"), p.number("approach"));
   s.climb_end = ch4::climbEndProgress(s.climb, p.number("beyond"));
   return s;
 }
+
+// +1 when an extending force turns the bogie front up (dL/dtheta > 0 at the
+// design pose), -1 otherwise: the sign of the force command for the step climb.
+double climbSense(const ch4::ActuatorGeometry& g) { return ch4::closedFormTransmission(g, 0.0) > 0 ? 1.0 : -1.0; }
 
 struct ActuatorDesign : study::Study {
   study::StudyInfo info() const override {
@@ -69,7 +82,14 @@ struct ActuatorDesign : study::Study {
   void declare(study::Parameters& p) const override {
     p.addText("rover", "rcp", "-", "rover file (name in data/rovers/ or path) with the actuator and the RCP's wheel names");
     p.addText("actuator", "actuator_starboard", "-", "actuator of the rover file whose geometry (Table 4.2) is used");
-    p.addNumber("actuator_force", 400.0, "N", "constant actuator force, > 0 extending (L1143, L1157: 400 N)")
+    p.addText("placement", "rcp", "-",
+              "'rcp': the actuator ends as rcp.toml places them (C and B behind the pivot, towards the middle "
+              "bogie-arm joint: an assumption, the thesis's Fig. 4.21a is not in the text); 'mirrored': both ends "
+              "reflected to the front side of the pivot");
+    p.addNumber("actuator_force", 400.0, "N",
+                "constant actuator force (L1143, L1157: 400 N), applied in the sense that turns the bogie front up "
+                "relative to the body, moving load from the front to the middle wheel as the step climb needs "
+                "(L1394): extending for placement 'rcp', retracting for 'mirrored'")
         .atLeast(0)
         .atMost(1e4);
     p.addNumber("required_torque", 60.0, "N*m", "bogie torque the actuator must give everywhere (L1102)")
@@ -105,7 +125,7 @@ struct ActuatorDesign : study::Study {
     if (!(p.number("angle_min") < p.number("angle_max")))
       throw InputError("parameter 'angle_min': must be below angle_max");
     const Setup s = load(p);
-    const double force = p.number("actuator_force");
+    const double force = climbSense(s.actuator) * p.number("actuator_force");
     const double cstep = p.number("continuation_step") * kDeg;
     std::vector<std::vector<opt::Value>> points;
     const long long na = p.integer("angle_points");
@@ -370,7 +390,7 @@ void ActuatorDesign::report(study::Report& r) const {
   const std::string d_rover = formatNumber(std::abs(s.actuator.B.x()));
   std::vector<study::ThesisComparisonRow> rows;
   rows.push_back({"actuator length during the 0.3 m climb, minimum", 0.30, lmin, "m",
-                  "thesis L1134, Fig. 4.24 (dynamic simulation); ours: quasi-static rigid geometry of rcp.toml"});
+                  "thesis L1134, Fig. 4.24 (dynamic simulation); ours: quasi-static rigid geometry, placement " + p.text("placement")});
   rows.push_back({"actuator length during the 0.3 m climb, maximum", 0.39, lmax, "m", "thesis L1134, Fig. 4.24"});
   rows.push_back({"stroke used during the 0.3 m climb", 0.09, lmax - lmin, "m",
                   "thesis L1134 (stroke must be at least 0.09 m)"});
@@ -382,8 +402,14 @@ void ActuatorDesign::report(study::Report& r) const {
   rows.push_back(study::trendRow("the constant actuator force keeps the bogie torque at or above the requirement "
                                  "during the climb",
                                  tmin >= required, "min bogie torque over the climb >= required_torque (L1157)"));
-  rows.push_back(study::trendRow("the climb stays within the Table 4.3 stroke (0.274-0.425 m)", stroke_ok,
-                                 "every climb pose has min_length <= L <= max_length (L1134, L1162)"));
+  const auto [stroke_lo, stroke_hi] = ch4::strokeLimitedAngles(s.actuator);
+  auto deg1 = [](double rad) { return formatNumber(std::round(rad / kDeg * 10) / 10); };
+  rows.push_back(study::trendRow(
+      "the climb stays within the Table 4.3 stroke (0.274-0.425 m)", stroke_ok,
+      "every climb pose has min_length <= L <= max_length (L1134, L1162, L1164); the stroke allows bogie angles " +
+          deg1(std::min(stroke_lo, stroke_hi)) + " .. " + deg1(std::max(stroke_lo, stroke_hi)) +
+          " deg, the climb turns the bogie " + formatNumber(std::round(amin * 10) / 10) + " .. " +
+          formatNumber(std::round(amax * 10) / 10) + " deg"));
   rows.push_back(study::trendRow("no singular configuration during the climb", sign_kept,
                                  "dL/dtheta keeps its sign over the climb (L1134, Fig. 4.23)"));
   rows.push_back(study::trendRow("the selected 0.152 m stroke covers the stroke the climb needs",
@@ -413,6 +439,9 @@ void ActuatorDesign::report(study::Report& r) const {
               << " m: bogie angle " << formatNumber(amin) << " .. " << formatNumber(amax) << " deg, actuator length "
               << formatNumber(lmin) << " .. " << formatNumber(lmax) << " m, bogie torque " << formatNumber(tmin)
               << " .. " << formatNumber(tmax) << " N m at " << formatNumber(force) << " N\n";
+    std::cout << "  the Table 4.3 stroke " << formatNumber(s.actuator.min_length) << " .. "
+              << formatNumber(s.actuator.max_length) << " m allows bogie angles " << deg1(stroke_lo) << " (shortest) and "
+              << deg1(stroke_hi) << " (longest) deg\n";
     for (const auto& [d, a] : singular)
       std::cout << "  d = " << d << " m: singular configuration (dL/dtheta = 0) at bogie angle " << formatNumber(a)
                 << " deg\n";

@@ -182,3 +182,22 @@ TEST(ActuatorDesign, StepClimbPoseAgreesWithAHandConstruction) {
   EXPECT_NEAR(p.bogie_angle, beta - psi, 1e-8);
   EXPECT_GT(p.bogie_angle, 0.0);  // front up relative to the body while the front wheel climbs
 }
+
+// The stroke ends of Table 4.3 bound the bogie rotation: the engine's
+// bisection finds the angles where the closed-form length is 0.274 m and
+// 0.425 m, on either side of the design pose (0.389 m lies between). With
+// d = a = 0.189 m the shortest length |AB| - |AC| = 0.2865 m is above
+// 0.274 m: that end is never reached (NaN).
+TEST(ActuatorDesign, StrokeEndsBoundTheBogieRotation) {
+  const ch4::ActuatorGeometry g = rcpActuator();
+  const auto [lo, hi] = ch4::strokeLimitedAngles(g);
+  ASSERT_TRUE(std::isfinite(lo) && std::isfinite(hi));
+  EXPECT_NEAR(ch4::closedFormLength(g, lo), g.min_length, 1e-9);
+  EXPECT_NEAR(ch4::closedFormLength(g, hi), g.max_length, 1e-9);
+  EXPECT_LT(lo * hi, 0.0);  // one on each side of the design pose
+  const ch4::ActuatorGeometry ga = ch4::withColumnOffset(g, 0.189);
+  ASSERT_GT(ga.B.norm() - ga.C.norm(), ga.min_length);
+  const auto [lo_a, hi_a] = ch4::strokeLimitedAngles(ga);
+  EXPECT_TRUE(std::isnan(lo_a));
+  EXPECT_NEAR(ch4::closedFormLength(ga, hi_a), ga.max_length, 1e-9);
+}

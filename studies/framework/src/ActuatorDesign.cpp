@@ -158,6 +158,22 @@ MechanismPose solveMechanism(const ActuatorGeometry& g, double theta, double for
   return out;
 }
 
+std::pair<double, double> strokeLimitedAngles(const ActuatorGeometry& g, double tolerance) {
+  const auto [shortest, longest] = closedFormSingularAngles(g);
+  auto length = [&](double th) { return solveMechanism(g, th, 0.0).length; };
+  // L runs monotonically from its minimum at `shortest` through 0 to its maximum at `longest`.
+  auto solve = [&](double end, double target) {
+    double a = 0.0, b = end;  // L(a) and L(b) on either side of the target
+    if ((length(a) - target) * (length(b) - target) > 0) return std::nan("");
+    while (std::abs(b - a) > tolerance) {
+      const double m = 0.5 * (a + b);
+      ((length(m) - target) * (length(a) - target) > 0 ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+  };
+  return {solve(shortest, g.min_length), solve(longest, g.max_length)};
+}
+
 ClimbGeometry climbFromDescription(const description::RoverDescription& d, double step_height, double approach) {
   auto wheel = [&](const std::string& name) {
     for (const auto& w : d.wheels)

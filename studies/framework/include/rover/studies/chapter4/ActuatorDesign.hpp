@@ -93,6 +93,13 @@ struct MechanismPose {
 /// position problem fails (e.g. at L = 0).
 MechanismPose solveMechanism(const ActuatorGeometry& g, double theta, double force, double max_step = 0.035);
 
+/// Bogie angles {shortest, longest} at which the engine's sub-mechanism
+/// reaches the stroke ends L = min_length and L = max_length (bisection on
+/// solveMechanism between 0 and the singular angles, where L is monotonic);
+/// NaN for an end the mechanism cannot reach. The stroke limits the bogie's
+/// rotation relative to the body to the interval between them.
+std::pair<double, double> strokeLimitedAngles(const ActuatorGeometry& g, double tolerance = 1e-10);
+
 /// Side view of the RCP for the step climb (world x forward, y up; design pose).
 struct ClimbGeometry {
   Vec2 front = Vec2::Zero(), middle = Vec2::Zero(), rear = Vec2::Zero();  ///< wheel centres [m]
