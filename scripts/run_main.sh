@@ -62,4 +62,12 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
 for s in alpha_optimum com_optimum; do study $s --quiet; done
 echo "   NLopt optima: $OUT/alpha_optimum/results.csv, $OUT/com_optimum/results.csv"
 
+section "Bogie actuators: sub-mechanism and 0.3 m step climb (Section 4.6.5, Figs. 4.21-4.26, Tables 4.2-4.3)"
+study actuator_design 2>/dev/null | sed "s/^/   /"
+
+section "Chapter 4 reproduced: the README table from $OUT/*/thesis_comparison.csv"
+if scripts/update_chapter4_table.sh "$OUT" README.md; then
+  echo "   README.md: the table between the chapter4-table markers regenerated"
+fi
+
 printf '\nAll results under %s/ (results.csv, meta.json and plots per study).\n' "$OUT"

@@ -24,6 +24,7 @@
 // text, 0.106 m of Table 4.2, 0.189 m = a), the bogie-angle range (+-70 deg).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 
@@ -435,16 +436,20 @@ void ActuatorDesign::report(study::Report& r) const {
   }
   study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
   if (!r.quiet()) {
-    std::cout << "actuator_design: climb of " << formatNumber(p.number("step_height")) << " m with d = " << d_rover
-              << " m: bogie angle " << formatNumber(amin) << " .. " << formatNumber(amax) << " deg, actuator length "
-              << formatNumber(lmin) << " .. " << formatNumber(lmax) << " m, bogie torque " << formatNumber(tmin)
-              << " .. " << formatNumber(tmax) << " N m at " << formatNumber(force) << " N\n";
-    std::cout << "  the Table 4.3 stroke " << formatNumber(s.actuator.min_length) << " .. "
-              << formatNumber(s.actuator.max_length) << " m allows bogie angles " << deg1(stroke_lo) << " (shortest) and "
-              << deg1(stroke_hi) << " (longest) deg\n";
+    auto g4 = [](double x) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4g", x);
+      return std::string(buf);
+    };
+    std::cout << "climb of a " << g4(p.number("step_height")) << " m step (placement " << p.text("placement")
+              << ", d = " << d_rover << " m): bogie angle " << g4(amin) << " .. " << g4(amax)
+              << " deg, actuator length " << g4(lmin) << " .. " << g4(lmax) << " m (thesis 0.30 .. 0.39), bogie torque "
+              << g4(tmin) << " .. " << g4(tmax) << " N m at " << g4(force) << " N (thesis >= 60)\n";
+    std::cout << "the Table 4.3 stroke " << g4(s.actuator.min_length) << " .. " << g4(s.actuator.max_length)
+              << " m allows bogie angles " << deg1(stroke_lo) << " (shortest) and " << deg1(stroke_hi)
+              << " (longest) deg\n";
     for (const auto& [d, a] : singular)
-      std::cout << "  d = " << d << " m: singular configuration (dL/dtheta = 0) at bogie angle " << formatNumber(a)
-                << " deg\n";
+      std::cout << "d = " << d << " m: singular configuration (dL/dtheta = 0) at bogie angle " << g4(a) << " deg\n";
   }
 }
 
