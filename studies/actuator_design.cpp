@@ -337,6 +337,7 @@ void ActuatorDesign::report(study::Report& r) const {
     ft.ylabel = "Bogie torque [N m]";
     ft.series = {T, hline(required, 2, "required " + formatNumber(required) + " N m (L1102)")};
     ft.legend_position = "outside right";
+    ft.extra.push_back("set yrange [0:*]");
     r.plot("fig4_26_bogie_torque", ft);
     PlotSpec fa;
     fa.title = "Bogie angle relative to the body while climbing a " + step + " m step";
