@@ -321,14 +321,39 @@ void ActuatorDesign::report(study::Report& r) const {
       e.y = {y, y};
       return e;
     };
+    // Phases: where each wheel's centre leaves the ground (path 0) and gets on
+    // top (the path coordinate of (x_s, h + r)): dotted lines with labels.
+    std::vector<std::string> phases;
+    {
+      const double on_top =
+          ch4::profileContact(s.climb, ch4::Vec2(s.climb.step_x, s.climb.step_height + s.climb.radius)).path;
+      for (const char* wheel : {"front", "middle", "rear"}) {
+        double start = std::nan(""), end = std::nan("");
+        for (const CsvRow* row : climb) {
+          const ch4::Vec2 c(t.number(*row, t.column(std::string(wheel) + "_x_m")),
+                            t.number(*row, t.column(std::string(wheel) + "_y_m")));
+          const double path = ch4::profileContact(s.climb, c).path, x = t.number(*row, col("progress_m"));
+          if (std::isnan(start) && path > 1e-9) start = x;
+          if (std::isnan(end) && path >= on_top - 1e-9) end = x;
+        }
+        for (double x : {start, end})
+          if (std::isfinite(x))
+            phases.push_back("set arrow from " + formatNumber(x) + ", graph 0 to " + formatNumber(x) +
+                             ", graph 1 nohead dt 2 lw 1.5 lc rgb 'gray50'");
+        if (std::isfinite(start))
+          phases.push_back("set label '" + std::string(wheel) + "' at " + formatNumber(start) +
+                           ", graph 0.97 offset 0.3, 0 font ',9' tc rgb 'gray40'");
+      }
+    }
     const std::string step = formatNumber(p.number("step_height"));
     PlotSpec fl;
     fl.title = "Fig. 4.24: actuator length while climbing a " + step + " m step (quasi-static geometry)";
-    fl.xlabel = "Progress: mean path of the wheel centres [m]";
+    fl.xlabel = "Progress (mean wheel-centre path) [m]; gray: a wheel leaves the ground / gets on top";
     fl.ylabel = "Actuator length [m]";
     fl.series = {L, hline(s.actuator.min_length, 2, "Table 4.3 min / max"), hline(s.actuator.max_length, 2, ""),
                  hline(0.30, 3, "thesis range 0.30-0.39 m (L1134)"), hline(0.39, 3, "")};
     fl.legend_position = "outside right";
+    fl.extra = phases;
     r.plot("fig4_24_actuator_length", fl);
     PlotSpec ft;
     ft.title = "Fig. 4.26: bogie torque of the " + formatNumber(force) + " N actuator while climbing a " + step +
@@ -337,6 +362,7 @@ void ActuatorDesign::report(study::Report& r) const {
     ft.ylabel = "Bogie torque [N m]";
     ft.series = {T, hline(required, 2, "required " + formatNumber(required) + " N m (L1102)")};
     ft.legend_position = "outside right";
+    ft.extra = phases;
     ft.extra.push_back("set yrange [0:*]");
     r.plot("fig4_26_bogie_torque", ft);
     PlotSpec fa;
@@ -344,6 +370,7 @@ void ActuatorDesign::report(study::Report& r) const {
     fa.xlabel = fl.xlabel;
     fa.ylabel = "Bogie angle, front up > 0 [deg]";
     fa.series = {A};
+    fa.extra = phases;
     r.plot("climb_bogie_angle", fa);
   }
   {
@@ -444,8 +471,8 @@ void ActuatorDesign::report(study::Report& r) const {
     };
     std::cout << "climb of a " << g4(p.number("step_height")) << " m step (placement " << p.text("placement")
               << ", d = " << d_rover << " m): bogie angle " << g4(amin) << " .. " << g4(amax)
-              << " deg, actuator length " << g4(lmin) << " .. " << g4(lmax) << " m (thesis 0.30 .. 0.39), bogie torque "
-              << g4(tmin) << " .. " << g4(tmax) << " N m at " << g4(force) << " N (thesis >= 60)\n";
+              << " deg, actuator length " << g4(lmin) << " .. " << g4(lmax) << " m (thesis, 0.3 m step: 0.30 .. 0.39), bogie torque "
+              << g4(tmin) << " .. " << g4(tmax) << " N m at " << g4(force) << " N (thesis, 0.3 m step: >= 60)\n";
     std::cout << "the Table 4.3 stroke " << g4(s.actuator.min_length) << " .. " << g4(s.actuator.max_length)
               << " m allows bogie angles " << deg1(stroke_lo) << " (shortest) and " << deg1(stroke_hi)
               << " (longest) deg\n";
