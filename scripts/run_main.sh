@@ -62,6 +62,15 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
 for s in alpha_optimum com_optimum; do study $s --quiet; done
 echo "   NLopt optima: $OUT/alpha_optimum/results.csv, $OUT/com_optimum/results.csv"
 
+section "Bogie actuators: sub-mechanism and 0.3 m step climb (Section 4.6.5, Figs. 4.21-4.26, Tables 4.2-4.3)"
+study actuator_design 2>/dev/null | sed "s/^/   /"
+
+section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
+# The main job leaves the source tree alone: the table goes to the results;
+# scripts/update_chapter4_table.sh results README.md puts it into the README.
+"$BIN/chapter4_table" "$OUT" > "$OUT/chapter4_table.md.tmp" && mv "$OUT/chapter4_table.md.tmp" "$OUT/chapter4_table.md"
+echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows)"
+
 section "Browsable report"
 "$BIN/studies" report "$OUT" | sed 's/^/   /'
 
