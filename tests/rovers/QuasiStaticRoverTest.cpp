@@ -1,0 +1,140 @@
+// The quasi-static 3-D rover model (QuasiStaticRover.hpp, issue 16 item 1):
+// at rest on frictionless rigid ground it reproduces the statically
+// determinate loads (StaticWheelLoads, an independent code path) to 1e-9; on
+// a straight slope port and starboard are equal; a slope the rover cannot
+// climb is a ComputationError; and its steady state agrees with the dynamic
+// steady state of simulateRover (the same multibody model time-stepped) within
+// 2 % on normal forces, NFD, slip and drawbar pull over random RCP designs
+// (4 here; 20 in QuasiStaticRoverLongTest.cpp, label `long`).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "DescriptionTestSupport.hpp"
+#include "QuasiStaticTestSupport.hpp"
+#include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/StaticWheelLoads.hpp"
+#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
+
+using namespace rover;
+using namespace rover::description;
+using namespace rover::quasistatic;
+using namespace rover::quasistatic::support;
+
+namespace {
+
+QuasiStaticScenario rigidAtRest(const RoverDescription& d) {
+  QuasiStaticScenario s;
+  s.ground = ContactModel::Rigid;
+  s.gravity = d.scenario.gravity;
+  s.drive = QuasiStaticScenario::Drive::Rates;
+  s.wheel_rates.assign(d.wheels.size(), 0.0);
+  s.body_velocity = 0.0;
+  return s;
+}
+
+}  // namespace
+
+TEST(QuasiStaticRover, AtRestOnRigidGroundEqualsTheStaticLoads) {
+  struct Case {
+    const char* file;
+    std::vector<std::pair<std::string, double>> set;
+  };
+  // Internal torques and actuator forces across the passive joints included.
+  const std::vector<Case> cases = {{"rcp.toml", {}},
+                                   {"rcp.toml", {{"payload_x_m", 0.4}, {"bogie_torque_Nm", 30.0}}},
+                                   {"rcp.toml", {{"actuator_force_N", 300.0}, {"front_mass_kg", 20.0}}},
+                                   {"mer_class.toml", {}}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const RoverDescription d =
+        applyDesignParameters(readRoverDescription(rover::test::source(std::string("data/rovers/") + c.file)), c.set);
+    const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
+    const QuasiStaticResult r = solveQuasiStatic(d, rigidAtRest(d));
+    ASSERT_EQ(r.wheels.size(), ref.normal_N.size());
+    for (std::size_t k = 0; k < ref.normal_N.size(); ++k)
+      EXPECT_NEAR(r.wheels[k].normal_N, ref.normal_N[k], 1e-9 * std::abs(ref.normal_N[k])) << r.wheels[k].name;
+    EXPECT_NEAR(r.nfd_sample_N, sampleNfd(ref), 1e-9 * ref.weight_N);
+    EXPECT_NEAR(r.lateral_force_N, 0.0, 1e-9 * ref.weight_N);
+  }
+}
+
+TEST(QuasiStaticRover, RigidFourWheeledChassisIsNotStaticallyDeterminate) {
+  const RoverDescription d = readRoverDescription(rover::test::source("data/rovers/juno3d.toml"));
+  EXPECT_THROW(solveQuasiStatic(d, rigidAtRest(d)), ComputationError);
+}
+
+TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightNearTheStaticLoads) {
+  const RoverDescription d = rcp();
+  QuasiStaticScenario s = scenarioOf(d, 0.0);
+  s.drive = QuasiStaticScenario::Drive::Rates;
+  s.wheel_rates.assign(d.wheels.size(), 0.0);
+  s.body_velocity = 0.0;
+  const QuasiStaticResult r = solveQuasiStatic(d, s);
+  const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < r.wheels.size(); ++k) {
+    sum += r.wheels[k].normal_N;
+    // The sunk-in pose differs slightly from the design pose (as the
+    // dynamic at-rest run: 0.6 %, RoverBuilder test).
+    EXPECT_NEAR(r.wheels[k].normal_N, ref.normal_N[k], 0.01 * ref.normal_N[k]) << r.wheels[k].name;
+  }
+  EXPECT_NEAR(sum, ref.weight_N, 1e-8 * ref.weight_N);
+}
+
+TEST(QuasiStaticRover, PortAndStarboardAreEqualOnAStraightSlope) {
+  const RoverDescription d = applyDesignParameters(rcp(), {{"payload_x_m", 0.3}, {"bogie_torque_Nm", 20.0}});
+  for (bool with_velocity : {false, true}) {
+    QuasiStaticScenario s = scenarioOf(d, 10.0);
+    if (with_velocity) s.body_velocity = 0.04;
+    const QuasiStaticResult r = solveQuasiStatic(d, s);
+    for (std::size_t k = 0; k < r.wheels.size(); ++k) {
+      const std::size_t p = partnerWheel(d, k);
+      ASSERT_NE(p, k);
+      EXPECT_NEAR(r.wheels[k].normal_N, r.wheels[p].normal_N, 1e-7 * r.weight_N) << r.wheels[k].name;
+      EXPECT_NEAR(r.wheels[k].slip, r.wheels[p].slip, 1e-9) << r.wheels[k].name;
+      EXPECT_NEAR(r.wheels[k].sinkage_m, r.wheels[p].sinkage_m, 1e-9) << r.wheels[k].name;
+    }
+    EXPECT_NEAR(r.yaw_moment_Nm, 0.0, 1e-7 * r.weight_N);
+    EXPECT_NEAR(r.lateral_force_N, 0.0, 1e-7 * r.weight_N);
+    EXPECT_LE(r.iterations, 20);
+    EXPECT_LE(r.residual, 1e-10);
+  }
+}
+
+TEST(QuasiStaticRover, TooSteepASlopeIsAComputationError) {
+  const RoverDescription d = rcp();
+  try {
+    solveQuasiStatic(d, scenarioOf(d, 40.0));
+    FAIL() << "expected a ComputationError";
+  } catch (const ComputationError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("slides back") != std::string::npos || what.find("cannot climb") != std::string::npos)
+        << what;
+  }
+}
+
+TEST(QuasiStaticRover, BadScenariosAreInputErrors) {
+  const RoverDescription d = rcp();
+  QuasiStaticScenario s = scenarioOf(d, 10.0);
+  s.heading_deg = 30.0;  // across the slope without a lateral wheel model
+  EXPECT_THROW(solveQuasiStatic(d, s), InputError);
+  s = scenarioOf(d, 10.0);
+  s.drive = QuasiStaticScenario::Drive::Rates;
+  s.wheel_rates = {0.4, 0.4};
+  EXPECT_THROW(solveQuasiStatic(d, s), InputError);
+  s = scenarioOf(d, 70.0);
+  EXPECT_THROW(solveQuasiStatic(d, s), InputError);
+}
+
+// Four random designs (a subset of the long test's 20, same generator).
+TEST(QuasiStaticRover, AgreesWithTheDynamicSteadyStateOnFourRandomDesigns) {
+  const Agreement a = compareRandomDesigns(4, 20161217u);
+  EXPECT_LE(a.normal, 0.02);
+  EXPECT_LE(a.nfd, 0.02);
+  EXPECT_LE(a.slip, 0.02);
+  EXPECT_LE(a.drawbar, 0.02);
+}
