@@ -21,6 +21,12 @@ rover_add_test_suite(wheelsoil_tests wheelsoil engine)
 rover_add_test_suite(optimize_tests optimize optimize)
 rover_add_test_suite(identify_tests identify identify)
 rover_add_test_suite(rovers_tests rovers engine optimize)
+# Issue 16: the 20-design quasi-static vs dynamic agreement (about a minute):
+# its own executable, label rovers_long_tests (`ctest -L long` runs it, `-LE long` skips it).
+rover_add_test_suite(rovers_long_tests rovers_long engine optimize)
+if(TARGET rovers_long_tests)
+  target_include_directories(rovers_long_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/rovers)
+endif()
 if(TARGET studies_framework)
   rover_add_test_suite(studies_tests studies studies_framework optimize)
 endif()

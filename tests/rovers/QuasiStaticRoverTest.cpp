@@ -137,4 +137,30 @@ TEST(QuasiStaticRover, AgreesWithTheDynamicSteadyStateOnFourRandomDesigns) {
   EXPECT_LE(a.nfd, 0.02);
   EXPECT_LE(a.slip, 0.02);
   EXPECT_LE(a.drawbar, 0.02);
+  EXPECT_LE(a.motor_torque, 0.02);
+}
+
+// Torque control against velocity control at a prescribed body velocity
+// (drawbar-pull scenario): the motor torques of the velocity-controlled
+// steady state, prescribed, give back its wheel rates, loads and drawbar pull
+// (the spin equations and their Jacobian columns, another path). Without a
+// prescribed velocity constant torques leave the speed undetermined: an
+// InputError.
+TEST(QuasiStaticRover, TorqueControlAtTheVelocityControlTorquesGivesTheSameState) {
+  const RoverDescription d = applyDesignParameters(rcp(), {{"payload_x_m", 0.25}, {"bogie_torque_Nm", -10.0}});
+  QuasiStaticScenario sv = scenarioOf(d, 8.0);
+  sv.body_velocity = 0.05;
+  const QuasiStaticResult v = solveQuasiStatic(d, sv);
+  QuasiStaticScenario s = sv;
+  s.drive = QuasiStaticScenario::Drive::Torques;
+  for (const QuasiStaticWheel& w : v.wheels) s.wheel_torques.push_back(w.motor_torque_Nm);
+  const QuasiStaticResult t = solveQuasiStatic(d, s);
+  for (std::size_t k = 0; k < v.wheels.size(); ++k) {
+    EXPECT_NEAR(t.wheels[k].omega_rad_s, 0.4, 1e-7) << v.wheels[k].name;
+    EXPECT_NEAR(t.wheels[k].normal_N, v.wheels[k].normal_N, 1e-6 * v.weight_N) << v.wheels[k].name;
+    EXPECT_NEAR(t.wheels[k].slip, v.wheels[k].slip, 1e-7) << v.wheels[k].name;
+  }
+  EXPECT_NEAR(t.drawbar_pull_N, v.drawbar_pull_N, 1e-6 * v.weight_N);
+  s.body_velocity = std::nan("");
+  EXPECT_THROW(solveQuasiStatic(d, s), InputError);
 }

@@ -64,6 +64,7 @@ inline description::SimulationResult dynamicRun(const description::RoverDescript
 
 struct Agreement {
   double normal = 0.0, nfd = 0.0, slip = 0.0, drawbar = 0.0;  ///< max relative differences
+  double motor_torque = 0.0;  ///< max relative difference of the wheel motor torques (the lock multipliers)
   double dynamic_s = 0.0, quasi_static_s = 0.0;               ///< total wall time of each
   int designs = 0;
 };
@@ -99,9 +100,12 @@ inline Agreement compareRandomDesigns(int n, unsigned seed, double duration = 4.
       a.dynamic_s += std::chrono::duration<double>(t1 - t0).count();
       a.quasi_static_s += std::chrono::duration<double>(t2 - t1).count();
       EXPECT_TRUE(dyn.steady.reached);
-      double dn = 0.0;
-      for (std::size_t k = 0; k < q.wheels.size(); ++k)
+      double dn = 0.0, dT = 0.0;
+      for (std::size_t k = 0; k < q.wheels.size(); ++k) {
         dn = std::max(dn, relative(q.wheels[k].normal_N, dyn.steady.wheels[k].normal));
+        dT = std::max(dT, relative(q.wheels[k].motor_torque_Nm, dyn.steady.wheels[k].motor_torque));
+      }
+      a.motor_torque = std::max(a.motor_torque, dT);
       const double dnfd = relative(q.nfd_sample_N, dyn.steady.nfd_sample);
       a.normal = std::max(a.normal, dn);
       a.nfd = std::max(a.nfd, dnfd);
@@ -121,9 +125,9 @@ inline Agreement compareRandomDesigns(int n, unsigned seed, double duration = 4.
     }
     ++a.designs;
   }
-  std::printf("max relative differences over %d designs: normal %.3e, NFD %.3e, slip %.3e, DBP %.3e; wall time "
+  std::printf("max relative differences over %d designs: normal %.3e, NFD %.3e, slip %.3e, DBP %.3e, motor torque %.3e; wall time "
               "dynamic %.2f s, quasi-static %.4f s (ratio %.0f)\n",
-              a.designs, a.normal, a.nfd, a.slip, a.drawbar, a.dynamic_s, a.quasi_static_s,
+              a.designs, a.normal, a.nfd, a.slip, a.drawbar, a.motor_torque, a.dynamic_s, a.quasi_static_s,
               a.dynamic_s / std::max(a.quasi_static_s, 1e-9));
   return a;
 }

@@ -385,6 +385,16 @@ Problem::Problem(const RoverDescription& d, const QuasiStaticScenario& s) : d_(d
       }
   }
 
+  // Constant torques alone leave the speed undetermined: the steady wheel-soil
+  // forces depend on the slips only, so the spin balances fix the slips and
+  // the balance along d is then met only by exactly balanced torques (else the
+  // rover accelerates for ever). A prescribed body velocity (its force is the
+  // drawbar pull), a rate-controlled wheel or a velocity motor fixes it.
+  if (!std::isfinite(s.body_velocity) &&
+      std::all_of(spin_.begin(), spin_.end(), [](const Spin& sp) { return sp.kind == Spin::Kind::Torque; }))
+    throw InputError("quasi-static rover: torque control needs a prescribed body velocity (or a rate-controlled "
+                     "wheel): with constant torques the steady speed is undetermined");
+
   // ---- multipass ruts along d (the builder's rule), or none
   if (soft_) {
     auto& el = sys.editForce<wheelsoil::WheelSoilForce>(*model_.soil);
