@@ -17,6 +17,7 @@ rover_add_bench(sweep_bench optimize)         # issue 5: thread speed-up and ove
 rover_add_bench(loads_bench optimize)         # issue 7: Ipopt, NLopt, KKT, model-based curves
 rover_add_bench(chapter3_bench optimize)      # issue 9: predictive and observative planar rover, NLopt drivers
 rover_add_bench(identify_bench identify)      # issue 8: 15- and 1,000-point fits
+rover_add_bench(quasistatic_bench engine)     # issue 16: quasi-static RCP steady state vs the dynamic run
 
 # Optional comparison with MuJoCo (issue 13): built only when its header and
 # library are found (Debian: apt-get install libmujoco-dev), skipped otherwise.

@@ -5,9 +5,13 @@
 //             [--ground soft|rigid] [--duration S] [--at-rest] [--set NAME=VALUE ...]
 //             [--configuration NAME] [--body-velocity V] [--out DIR] [--describe] [--list-params]
 //             [--step H] [--settle S] [--settle-step H] [--max-iterations N] [--damping C_Z]
+//             [--quasi-static]
 //
 // Writes DIR/history.csv, DIR/summary.json and the plots normal_forces.* and
-// slip.* (Figs. 4.28-4.29); --describe prints the assembled model as JSON on
+// slip.* (Figs. 4.28-4.29); --quasi-static solves the steady state without
+// time stepping (QuasiStaticRover.hpp) and writes DIR/summary.json only, with
+// the same keys (steady_state.criterion "quasi-static", realtime_factor null);
+// --describe prints the assembled model as JSON on
 // stdout and runs nothing; --list-params prints the design parameters.
 // Exit status: 0; 1 when the computation fails (state not finite); 2 for a
 // bad flag, file or parameter (one line on stderr, nothing written).
@@ -30,6 +34,7 @@
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
 #ifndef ROVER_DATA_DIR
@@ -60,6 +65,48 @@ fs::path soilPath(const std::string& soil) {
   }
   if (fs::is_directory(path, ec)) throw InputError("--soil " + soil + ": is a directory, not a soil file");
   return path;
+}
+
+// --quasi-static: the steady state of QuasiStaticRover.hpp in summary.json's keys.
+json quasiStaticSummary(const RoverDescription& d, const BuildOptions& bo, const RoverModel& model, bool at_rest) {
+  quasistatic::QuasiStaticScenario qs;
+  if (bo.terrain.kind != TerrainSpec::Kind::Flat && bo.terrain.kind != TerrainSpec::Kind::Slope)
+    throw InputError("--quasi-static: --terrain flat or slope:DEG only (a steady state needs a plane)");
+  qs.slope_deg = bo.terrain.kind == TerrainSpec::Kind::Slope ? bo.terrain.slope_deg : 0.0;
+  qs.ground = bo.ground;
+  qs.soil = bo.soil;
+  qs.wheel_options = bo.wheel_options;
+  qs.gravity = bo.gravity;
+  qs.body_velocity = bo.body_velocity;
+  if (at_rest) {  // as the dynamic --at-rest: every wheel held, the body still
+    qs.drive = quasistatic::QuasiStaticScenario::Drive::Rates;
+    qs.wheel_rates.assign(d.wheels.size(), 0.0);
+    qs.body_velocity = 0.0;
+  }
+  const auto r = quasistatic::solveQuasiStatic(d, qs);
+  json sum;
+  for (const auto& w : r.wheels)
+    sum["wheels"].push_back({{"name", w.name},
+                             {"normal_force_N", w.normal_N},
+                             {"slip", w.slip},
+                             {"sinkage_m", w.sinkage_m},
+                             {"drawbar_pull_N", w.drawbar_pull_N},
+                             {"motor_torque_Nm", w.motor_torque_Nm},
+                             {"pass", w.pass}});
+  sum["nfd_sample_N"] = r.nfd_sample_N;
+  sum["nfd_population_N"] = r.nfd_population_N;
+  sum["slip"] = r.rover_slip;
+  sum["drawbar_pull_N"] = std::isfinite(r.drawbar_pull_N) ? json(r.drawbar_pull_N) : json(nullptr);
+  sum["steady_state"] = {{"reached", true}, {"from_s", nullptr}, {"to_s", nullptr}, {"criterion", "quasi-static"}};
+  sum["equations"] = model.equations();
+  sum["realtime_factor"] = nullptr;  // nothing is simulated
+  json unknowns = json::object();
+  for (const auto& [name, value] : r.unknowns) unknowns[name] = value;
+  sum["quasi_static"] = {{"method", r.method},       {"iterations", r.iterations},
+                         {"residual", r.residual},   {"body_speed_m_s", r.body_speed_m_s},
+                         {"lateral_force_N", r.lateral_force_N}, {"yaw_moment_Nm", r.yaw_moment_Nm},
+                         {"unknowns", unknowns}};
+  return sum;
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -112,7 +159,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> sets;
     double duration = 10.0, body_velocity = std::nan("");
     double damping = std::nan(""), v_eps = std::nan("");
-    bool at_rest = false, want_describe = false, list = false;
+    bool at_rest = false, want_describe = false, list = false, quasi_static = false;
     SimulationOptions so;
     app.add_option("--rover", file, "rover description (data/rovers/*.toml)")->required();
     app.add_option("--soil", soil_arg, "soil: a name in data/soils/ (A, B, ...) or a soil TOML file (default: the "
@@ -139,6 +186,9 @@ int main(int argc, char** argv) {
     app.add_option("--damping", damping, "Azimi normal damping c_z of the soil [N s/m] (default: the soil file's, 600 if it gives none)");
     app.add_option("--speed-regularization", v_eps,
                    "v_eps of the wheel-soil model [m/s] (default 1e-3; --at-rest: 0.02, see README)");
+    app.add_flag("--quasi-static", quasi_static,
+                 "solve the steady state without time stepping (README: Quasi-static rover model); writes "
+                 "summary.json only");
     app.add_option("--window", so.window_s, "steady-state window [s]");
     app.add_option("--sample", so.sample_interval, "history sampling interval [s]");
     if (auto status = parseCommandLine(app, argc, argv)) return *status;
@@ -205,8 +255,24 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (out_dir.empty()) throw InputError("--out DIR is required to run a simulation");
-    const std::vector<std::string> files = {"history.csv", "summary.json"};
+    const std::vector<std::string> files = quasi_static ? std::vector<std::string>{"summary.json"}
+                                                        : std::vector<std::string>{"history.csv", "summary.json"};
     checkOutputDirectory("--out", out_dir, files);
+    if (quasi_static) {
+      json sum = quasiStaticSummary(d, bo, model, at_rest);
+      sum["rover"] = d.name;
+      sum["file"] = d.file;
+      sum["ground"] = toString(model.ground);
+      sum["terrain"] = terrain_arg;
+      sum["at_rest"] = at_rest;
+      sum["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      sum["notes"] = model.notes;
+      std::error_code ec;
+      fs::create_directories(out_dir, ec);
+      if (ec) throw InputError("--out " + out_dir + ": cannot be created (" + ec.message() + ")");
+      writeFileAtomic(fs::path(out_dir) / "summary.json", sum.dump(2) + "\n");
+      return 0;
+    }
     for (const std::string& n : model.notes) std::cerr << "rover_sim: note: " << n << "\n";
     if (duration > 3.0)
       so.progress = [duration](double t) { std::fprintf(stderr, "rover_sim: t = %.0f / %.0f s\n", t, duration); };
