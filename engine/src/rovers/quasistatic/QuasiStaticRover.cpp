@@ -1,6 +1,7 @@
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -540,70 +541,83 @@ void Problem::evaluate(const State& x, VectorXd& R, MatrixXd* J) {
   }
   if (!J) return;
   fjac_.evaluate(t_, q_, v_, *data_);
-  const MatrixXd Dx = fjac_.denseDx(), Dv = fjac_.denseDv();
-  J->setZero(ne, n_unknowns_);
   const Eigen::Index n6 = F_.size();
+  // Columns of the unknowns: configuration twists SX and velocity changes W.
+  MatrixXd SX = MatrixXd::Zero(n6, n_unknowns_), W = MatrixXd::Zero(n6, n_unknowns_);
+  std::vector<Twist> TJ(static_cast<std::size_t>(nc_) * nb_);  // twist of config unknown j at body b
+  for (int j = 0; j < nc_; ++j)
+    for (std::size_t b = 0; b < nb_; ++b) TJ[static_cast<std::size_t>(j) * nb_ + b] = twistAt(j, static_cast<int>(b));
+  auto tj = [&](int j, std::size_t b) -> const Twist& { return TJ[static_cast<std::size_t>(j) * nb_ + b]; };
   for (int j = 0; j < n_unknowns_; ++j) {
-    VectorXd sx = VectorXd::Zero(n6), w = VectorXd::Zero(n6);
-    const bool config = j < nc_;
-    if (config) {
-      sx = column(j);
+    if (j < nc_) {
+      for (std::size_t b = 0; b < nb_; ++b) {
+        SX.block<3, 1>(6 * eng_[b], j) = tj(j, b).v + tj(j, b).w.cross(G_[b]);
+        SX.block<3, 1>(6 * eng_[b] + 3, j) = tj(j, b).w;
+      }
       // The spin axes turn with the bodies that carry them.
       for (std::size_t k = 0; k < nw_; ++k) {
-        const int b = d_.wheels[k].body;
+        const auto b = static_cast<std::size_t>(d_.wheels[k].body);
         const Joint& jt = d_.joints[static_cast<std::size_t>(d_.wheels[k].joint)];
         const Vec3 a = pose_[static_cast<std::size_t>(jt.parent)].R * jt.axis_W;
-        w.segment<3>(6 * eng_[static_cast<std::size_t>(b)] + 3) = x.omega[k] * twistAt(j, b).w.cross(a);
+        W.block<3, 1>(6 * eng_[b] + 3, j) = x.omega[k] * tj(j, b).w.cross(a);
       }
     } else if (V_free_ && j == nc_) {
-      for (std::size_t b = 0; b < nb_; ++b) w.segment<3>(6 * eng_[b]) = d_W_;
+      for (std::size_t b = 0; b < nb_; ++b) W.block<3, 1>(6 * eng_[b], j) = d_W_;
     } else if (lateral_ && j == nc_ + (V_free_ ? 1 : 0)) {
-      for (std::size_t b = 0; b < nb_; ++b) w.segment<3>(6 * eng_[b]) = l_W_;
+      for (std::size_t b = 0; b < nb_; ++b) W.block<3, 1>(6 * eng_[b], j) = l_W_;
     } else {
       for (std::size_t k = 0; k < nw_; ++k)
         if (spin_unknown_[k] == j) {
           const Joint& jt = d_.joints[static_cast<std::size_t>(d_.wheels[k].joint)];
-          w.segment<3>(6 * eng_[static_cast<std::size_t>(d_.wheels[k].body)] + 3) =
+          W.block<3, 1>(6 * eng_[static_cast<std::size_t>(d_.wheels[k].body)] + 3, j) =
               pose_[static_cast<std::size_t>(jt.parent)].R * jt.axis_W;
         }
     }
-    VectorXd dF = Dx * sx + Dv * w;
-    if (!V_free_) dF.segment<3>(6 * main) -= Sx.dot(dF) * d_W_;  // d(drawbar)/du_j (S_x is world-fixed)
-    for (int i = 0; i < ne; ++i) {
-      const int m = equations_[static_cast<std::size_t>(i)];
-      double dQ = S[static_cast<std::size_t>(i)].dot(dF);
-      if (config) {
-        // dS_m/du_j: the twists of m attached to bodies moved by j turn with
-        // them (Lie bracket), and every CoM moves by j's twist.
-        for (std::size_t b = 0; b < nb_; ++b) {
-          Vec3 dlin = Vec3::Zero(), dang = Vec3::Zero();
-          const Twist tj = twistAt(j, static_cast<int>(b));
-          const Vec3 dG = tj.v + tj.w.cross(G_[b]);
-          for (const Piece& p : motions_[static_cast<std::size_t>(m)].pieces) {
-            if (!p.moves[b]) continue;
-            const Twist tm = twistOf(p);
-            Vec3 dw = Vec3::Zero(), dv = Vec3::Zero();
-            if (p.attach >= 0) {
-              const Twist ta = twistAt(j, p.attach);
-              dw = ta.w.cross(tm.w);
-              dv = ta.v.cross(tm.w) + ta.w.cross(tm.v);
-            }
-            dlin += dv + dw.cross(G_[b]) + tm.w.cross(dG);
-            dang += dw;
+  }
+  // The force Jacobian couples only the bodies of each element (wheels,
+  // actuator and torque pairs): sparse products.
+  const Eigen::SparseMatrix<double> Dx = fjac_.denseDx().sparseView(), Dv = fjac_.denseDv().sparseView();
+  MatrixXd DF = Dx * SX;
+  DF += Dv * W;
+  if (!V_free_) DF.middleRows<3>(6 * static_cast<Eigen::Index>(main)) -= d_W_ * (Sx.transpose() * DF);  // d(drawbar)/du (S_x world-fixed)
+  J->setZero(ne, n_unknowns_);
+  for (int i = 0; i < ne; ++i) {
+    const int m = equations_[static_cast<std::size_t>(i)];
+    J->row(i) = S[static_cast<std::size_t>(i)].transpose() * DF;
+    for (int j = 0; j < nc_; ++j) {
+      // dS_m/du_j: the twists of m attached to bodies moved by j turn with
+      // them (Lie bracket), and every CoM moves by j's twist.
+      double dQ = 0.0;
+      for (std::size_t b = 0; b < nb_; ++b) {
+        Vec3 dlin = Vec3::Zero(), dang = Vec3::Zero();
+        bool any = false;
+        for (const Piece& p : motions_[static_cast<std::size_t>(m)].pieces) {
+          if (!p.moves[b]) continue;
+          any = true;
+          const Twist tm = twistOf(p);
+          const Vec3 dG = tj(j, b).v + tj(j, b).w.cross(G_[b]);
+          Vec3 dw = Vec3::Zero(), dv = Vec3::Zero();
+          if (p.attach >= 0) {
+            const Twist& ta = tj(j, static_cast<std::size_t>(p.attach));
+            dw = ta.w.cross(tm.w);
+            dv = ta.v.cross(tm.w) + ta.w.cross(tm.v);
           }
-          dQ += dlin.dot(F_.segment<3>(6 * eng_[b])) + dang.dot(F_.segment<3>(6 * eng_[b] + 3));
+          dlin += dv + dw.cross(G_[b]) + tm.w.cross(dG);
+          dang += dw;
         }
+        if (any) dQ += dlin.dot(F_.segment<3>(6 * eng_[b])) + dang.dot(F_.segment<3>(6 * eng_[b] + 3));
       }
-      if (m >= m_spin0_) {
-        const std::size_t k = static_cast<std::size_t>(m - m_spin0_);
-        if (spin_unknown_[k] == j) {
-          double dT = 0.0;
-          spin_[k].law(x.omega[k], dT);
-          dQ += dT;
-        }
-      }
-      (*J)(i, j) = dQ * scale(i);
+      (*J)(i, j) += dQ;
     }
+    if (m >= m_spin0_) {
+      const std::size_t k = static_cast<std::size_t>(m - m_spin0_);
+      if (spin_unknown_[k] >= 0) {
+        double dT = 0.0;
+        spin_[k].law(x.omega[k], dT);
+        (*J)(i, spin_unknown_[k]) += dT;
+      }
+    }
+    J->row(i) *= scale(i);
   }
 }
 
