@@ -100,6 +100,10 @@ json quasiStaticSummary(const RoverDescription& d, const BuildOptions& bo, const
   sum["steady_state"] = {{"reached", true}, {"from_s", nullptr}, {"to_s", nullptr}, {"criterion", "quasi-static"}};
   sum["equations"] = model.equations();
   sum["realtime_factor"] = nullptr;  // nothing is simulated
+  sum["duration_s"] = nullptr;
+  sum["step_s"] = nullptr;
+  sum["settle"] = nullptr;
+  sum["solver"] = {{"newton_iterations", r.iterations}, {"residual", r.residual}};
   json unknowns = json::object();
   for (const auto& [name, value] : r.unknowns) unknowns[name] = value;
   sum["quasi_static"] = {{"method", r.method},       {"iterations", r.iterations},

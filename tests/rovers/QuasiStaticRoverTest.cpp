@@ -7,8 +7,12 @@
 // 2 % on normal forces, NFD, slip and drawbar pull over random RCP designs
 // (4 here; 20 in QuasiStaticRoverLongTest.cpp, label `long`).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <cmath>
 #include <random>
 
@@ -163,4 +167,46 @@ TEST(QuasiStaticRover, TorqueControlAtTheVelocityControlTorquesGivesTheSameState
   EXPECT_NEAR(t.drawbar_pull_N, v.drawbar_pull_N, 1e-6 * v.weight_N);
   s.body_velocity = std::nan("");
   EXPECT_THROW(solveQuasiStatic(d, s), InputError);
+}
+
+namespace {
+int runTool(const std::string& args, const rover::test::TestTempDir& dir) {
+  const std::string cmd = std::string(ROVER_BIN_DIR "/rover_sim ") + args + " >" + (dir.path() / "out.txt").string() +
+                          " 2>" + (dir.path() / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+nlohmann::json readJson(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return nlohmann::json::parse(s.str());
+}
+}  // namespace
+
+// rover_sim --quasi-static: every summary.json key of a dynamic run, the
+// library's numbers, criterion "quasi-static"; exit 1 and nothing written on
+// a slope the rover cannot climb, exit 2 on a terrain that is not a plane.
+TEST(QuasiStaticRover, RoverSimQuasiStaticWritesTheSummaryKeys) {
+  const rover::test::TestTempDir dir("rover_sim_quasi_static");
+  const std::string rover = "--rover " + rover::test::source("data/rovers/rcp.toml");
+  ASSERT_EQ(runTool(rover + " --terrain slope:10 --duration 0.3 --window 0.1 --out " + (dir.path() / "dyn").string(), dir), 0);
+  ASSERT_EQ(runTool(rover + " --terrain slope:10 --quasi-static --out " + (dir.path() / "qs").string(), dir), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "qs" / "history.csv"));
+  const auto dyn = readJson(dir.path() / "dyn" / "summary.json"), qs = readJson(dir.path() / "qs" / "summary.json");
+  for (const auto& [key, value] : dyn.items()) EXPECT_TRUE(qs.contains(key)) << key;
+  for (const auto& [key, value] : dyn["wheels"][0].items()) EXPECT_TRUE(qs["wheels"][0].contains(key)) << key;
+  EXPECT_EQ(qs["steady_state"]["criterion"], "quasi-static");
+  EXPECT_TRUE(qs["realtime_factor"].is_null());
+  EXPECT_TRUE(qs["drawbar_pull_N"].is_null());
+  const RoverDescription d = rcp();
+  const QuasiStaticResult r = solveQuasiStatic(d, scenarioOf(d, 10.0));
+  EXPECT_DOUBLE_EQ(qs["slip"].get<double>(), r.rover_slip);
+  EXPECT_DOUBLE_EQ(qs["nfd_sample_N"].get<double>(), r.nfd_sample_N);
+  for (std::size_t k = 0; k < r.wheels.size(); ++k)
+    EXPECT_DOUBLE_EQ(qs["wheels"][k]["normal_force_N"].get<double>(), r.wheels[k].normal_N);
+  EXPECT_EQ(runTool(rover + " --terrain slope:45 --quasi-static --out " + (dir.path() / "steep").string(), dir), 1);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "steep"));
+  EXPECT_EQ(runTool(rover + " --terrain step:0.1 --quasi-static --out " + (dir.path() / "step").string(), dir), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "step"));
 }
