@@ -210,3 +210,52 @@ TEST(QuasiStaticRover, RoverSimQuasiStaticWritesTheSummaryKeys) {
   EXPECT_EQ(runTool(rover + " --terrain step:0.1 --quasi-static --out " + (dir.path() / "step").string(), dir), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "step"));
 }
+
+// The other shipped rovers: the MER-class rocker-bogie (its differential is
+// one coordinate, +beta left and -beta right) and Juno3D (a rigid chassis on
+// four wheels, statically indeterminate on rigid ground but not on soil)
+// against their dynamic steady states on a 10 degree slope of soil A.
+TEST(QuasiStaticRover, MerClassAndJuno3dAgreeWithTheDynamicSteadyState) {
+  for (const char* name : {"mer_class.toml", "juno3d.toml"}) {
+    SCOPED_TRACE(name);
+    RoverDescription d = readRoverDescription(rover::test::source(std::string("data/rovers/") + name));
+    d.scenario.soil = rover::test::source("data/soils/A.toml");
+    const auto dyn = dynamicRun(d, 10.0, std::nan(""), 4.0);
+    ASSERT_TRUE(dyn.steady.reached);
+    const QuasiStaticResult q = solveQuasiStatic(d, scenarioOf(d, 10.0));
+    for (std::size_t k = 0; k < q.wheels.size(); ++k)
+      EXPECT_NEAR(q.wheels[k].normal_N, dyn.steady.wheels[k].normal, 0.02 * dyn.steady.wheels[k].normal)
+          << q.wheels[k].name;
+    EXPECT_NEAR(q.rover_slip, dyn.steady.rover_slip, 0.02 * dyn.steady.rover_slip);
+    EXPECT_NEAR(q.nfd_sample_N, dyn.steady.nfd_sample, 0.02 * dyn.steady.nfd_sample);
+  }
+}
+
+// With the lateral wheel model (Ishigami et al. 2007): on a straight slope
+// nothing pushes sideways, so v_y = 0 and the state is the planar one; across
+// the slope the rover crabs downhill (v_y along the downhill side) at the
+// speed whose side forces balance the side component of gravity.
+TEST(QuasiStaticRover, LateralModelStraightIsPlanarAndAcrossTheSlopeTheRoverCrabsDownhill) {
+  const RoverDescription d = rcp();
+  const QuasiStaticResult planar = solveQuasiStatic(d, scenarioOf(d, 10.0));
+  QuasiStaticScenario s = scenarioOf(d, 10.0);
+  s.wheel_options.lateral = terra::LateralModel::Ishigami2007;
+  const QuasiStaticResult straight = solveQuasiStatic(d, s);
+  EXPECT_NEAR(straight.lateral_speed_m_s, 0.0, 1e-12);
+  for (std::size_t k = 0; k < planar.wheels.size(); ++k)
+    EXPECT_NEAR(straight.wheels[k].normal_N, planar.wheels[k].normal_N, 1e-9 * planar.weight_N);
+  EXPECT_NEAR(straight.rover_slip, planar.rover_slip, 1e-9);
+  s.heading_deg = 20.0;  // uphill = cos(20) d + sin(20) l: downhill side is -l
+  const QuasiStaticResult across = solveQuasiStatic(d, s);
+  EXPECT_LT(across.lateral_speed_m_s, 0.0);
+  // The side forces (along each wheel axis u) hold the rover up the slope:
+  // along l they carry W sin(a) sin(psi) but for the few per cent the normal
+  // forces take, tilted with the wheels by the rover's roll on the cross slope
+  // (measured: 87.5 N against 84.6 N).
+  const Vec3 l = across.travel_W.cross(Vec3::UnitY());
+  double side = 0.0;
+  for (std::size_t k = 0; k < across.wheels.size(); ++k) side += across.wheels[k].lateral_N * d.wheels[k].axis_W.dot(l);
+  const double pull = across.weight_N * std::sin(10.0 * M_PI / 180.0) * std::sin(20.0 * M_PI / 180.0);
+  EXPECT_NEAR(side, pull, 0.05 * pull);
+  EXPECT_LE(across.residual, 1e-10);
+}
