@@ -259,3 +259,25 @@ TEST(QuasiStaticRover, LateralModelStraightIsPlanarAndAcrossTheSlopeTheRoverCrab
   EXPECT_NEAR(side, pull, 0.05 * pull);
   EXPECT_LE(across.residual, 1e-10);
 }
+
+// Newton converges quadratically (the mark of an exact Jacobian: a wrong or
+// finite-difference-poor one gives linear convergence): once the scaled
+// residual is below 1e-2, each iteration squares it (within a factor 100).
+TEST(QuasiStaticRover, NewtonConvergesQuadratically) {
+  const RoverDescription d = applyDesignParameters(rcp(), {{"payload_x_m", 0.2}, {"bogie_torque_Nm", 15.0}});
+  for (double V : {std::nan(""), 0.03}) {
+    QuasiStaticScenario s = scenarioOf(d, 6.0);
+    s.body_velocity = V;
+    const QuasiStaticResult r = solveQuasiStatic(d, s);
+    const auto& h = r.residual_history;
+    for (double x : h) std::printf("%.3e ", x);
+    std::printf("\n");
+    int checked = 0;
+    for (std::size_t k = 0; k + 1 < h.size(); ++k)
+      if (h[k] < 1e-2 && h[k + 1] > 1e-12) {  // above the round-off floor
+        EXPECT_LE(h[k + 1], 100.0 * h[k] * h[k]) << "iteration " << k + 1;
+        ++checked;
+      }
+    EXPECT_GE(checked, 1);
+  }
+}

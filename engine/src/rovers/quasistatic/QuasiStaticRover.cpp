@@ -827,6 +827,7 @@ QuasiStaticResult Problem::solve() {
   MatrixXd J;
   evaluate(x, R, &J);
   double merit = 0.5 * R.squaredNorm();
+  std::vector<double> history{R.cwiseAbs().maxCoeff()};
   int it = 0;
   bool converged = false;
   for (; it < s_.max_iterations; ++it) {
@@ -862,6 +863,7 @@ QuasiStaticResult Problem::solve() {
     x = y;
     evaluate(x, R, &J);
     merit = 0.5 * R.squaredNorm();
+    history.push_back(R.cwiseAbs().maxCoeff());
   }
   const double residual = R.allFinite() ? R.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
   if (!converged) {
@@ -887,6 +889,7 @@ QuasiStaticResult Problem::solve() {
                            " iterations (scaled residual " + formatNumber(residual) + ")");
   }
   QuasiStaticResult out = report(x, it, residual);
+  out.residual_history = history;
   for (const QuasiStaticWheel& w : out.wheels)
     if (!(w.normal_N > 1e-6 * weight_) || !(w.sinkage_m > 0.0))
       throw ComputationError("quasi-static rover '" + d_.name + "': no steady state: wheel '" + w.name +

@@ -137,6 +137,9 @@ struct QuasiStaticResult {
   std::vector<std::pair<std::string, double>> unknowns;
   int iterations = 0;
   double residual = 0.0;  ///< max scaled residual at the solution [-]
+  /// Max scaled residual at the start and after each Newton iteration (quadratic
+  /// convergence near the solution is the sign of an exact Jacobian).
+  std::vector<double> residual_history;
   std::string method;     ///< one line: what was solved
 };
 
