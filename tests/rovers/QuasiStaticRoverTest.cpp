@@ -281,3 +281,29 @@ TEST(QuasiStaticRover, NewtonConvergesQuadratically) {
     EXPECT_GE(checked, 1);
   }
 }
+
+// Velocity motors (Eq. 4.4, T = min(T_lim, k (omega_ref - omega))) in the
+// description: unsaturated, the steady spin obeys the law, and a stiff gain
+// approaches the rheonomic lock at omega_ref (the same loads within 0.1 %).
+TEST(QuasiStaticRover, VelocityMotorsObeyTheirLawAndAStiffGainApproachesTheLock) {
+  const RoverDescription d = rcp();
+  const QuasiStaticResult lock = solveQuasiStatic(d, scenarioOf(d, 8.0));
+  for (double k : {50.0, 1e4}) {
+    SCOPED_TRACE(k);
+    RoverDescription v = d;
+    for (Motor& m : v.motors) {
+      m.kind = Motor::Kind::Velocity;
+      m.k = k;
+      m.T_lim = 100.0;
+    }
+    const QuasiStaticResult r = solveQuasiStatic(v, scenarioOf(v, 8.0));
+    for (const QuasiStaticWheel& w : r.wheels) {
+      EXPECT_NEAR(w.motor_torque_Nm, k * (0.4 - w.omega_rad_s), 1e-9 * std::abs(w.motor_torque_Nm)) << w.name;
+      EXPECT_LT(w.omega_rad_s, 0.4) << w.name;  // driving uphill takes a positive torque
+    }
+    if (k > 1e3) {
+      for (std::size_t i = 0; i < r.wheels.size(); ++i)
+        EXPECT_NEAR(r.wheels[i].normal_N, lock.wheels[i].normal_N, 1e-3 * lock.wheels[i].normal_N);
+    }
+  }
+}
