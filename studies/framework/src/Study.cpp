@@ -33,6 +33,16 @@ const Study* findStudy(std::string_view name) {
   return nullptr;
 }
 
+namespace {
+std::filesystem::path& runJournalPath() {
+  static std::filesystem::path path;
+  return path;
+}
+}  // namespace
+
+const std::filesystem::path& runJournal() { return runJournalPath(); }
+void detail::setRunJournal(std::filesystem::path journal) { runJournalPath() = std::move(journal); }
+
 std::filesystem::path dataDirectory() {
   if (const char* env = std::getenv("ROVER_DATA_DIR"); env && *env) return env;
   return ROVER_DATA_DIR;

@@ -210,6 +210,7 @@ std::string checkResume(const std::filesystem::path& dir, const std::string& ste
 /// Builds the plan and records the inputs (with their hashes, which also go
 /// into the fingerprint: a changed soil file invalidates a journal).
 void plan(const Study& study, Prepared& p) {
+  detail::setRunJournal(p.dir / (p.stem + ".journal.csv"));
   p.plan = study.plan(p.params);
   if (!p.plan.evaluate) throw Error(study.info().name + ": plan() returned no evaluation");
   p.layout.emplace(p.plan.sweep.names(), p.plan.outputs);

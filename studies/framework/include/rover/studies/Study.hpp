@@ -122,6 +122,19 @@ const Study* findStudy(std::string_view name);
 #define ROVER_STUDY(Type) \
   [[maybe_unused]] static const bool rover_study_##Type##_ = ::rover::study::registerStudy(std::make_unique<Type>())
 
+/// The journal of the run in progress (DIR/results.journal.csv, or the
+/// shard's), set by the runner before it calls plan(); empty outside a run
+/// (a test calling plan() directly). For a study whose points depend on
+/// earlier points (calibrate_rcp replays a deterministic optimizer): its
+/// evaluator may read the rows already journaled, which by the time any
+/// point is evaluated are this run's or those of the run it resumes (the
+/// runner has checked their fingerprint or deleted them).
+const std::filesystem::path& runJournal();
+namespace detail {
+/// Called by the runner (StudyRunner.cpp) only.
+void setRunJournal(std::filesystem::path journal);
+}  // namespace detail
+
 /// The data directory: $ROVER_DATA_DIR if set, else the source tree's data/.
 std::filesystem::path dataDirectory();
 

@@ -1,0 +1,83 @@
+#pragma once
+/// \file RoverRuns.hpp
+/// Dynamic runs of a 3-D rover description for the Chapter 4 studies
+/// (calibrate_rcp, max_slope_vs_nfd, ...): one run with the settings of the
+/// `rover_sim` tool (README "rover_sim"), and the steepest slope a rover
+/// climbs below a slip limit, found by bisection on the slope angle
+/// (Section 4.5.2, L982: "the slope angle was increased until the rover was
+/// unable to complete the manoeuvre without exceeding the maximum admissible
+/// slip" of 90 %).
+///
+/// Settings copied from rover_sim so a study point and a `rover_sim` run of
+/// the same description agree: 1 ms main step after a 0.2 s settling phase at
+/// 0.1 ms, corrector absolute tolerance 1e-12, Azimi damping 600 N s/m when
+/// the soil file gives none, speed regularization 1 mm/s (0.02 m/s at rest),
+/// steady state by the 0.5 s window criterion of RoverSimulation.hpp.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rover/rovers/description/RoverModel.hpp"
+#include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/terramechanics/Soil.hpp"
+
+namespace rover::study::chapter4 {
+
+struct RoverRunOptions {
+  double duration_s = 4.0;    ///< simulated time of one run [s]
+  double step_s = 1e-3;       ///< main step [s]
+  double settle_s = 0.2;      ///< settling phase [s]
+  double settle_step_s = 1e-4;
+  double window_s = 0.5;      ///< steady-state window [s]
+};
+
+/// A soil file for the wheels of `desc` (widths checked) with the rover_sim
+/// default damping c_z = 600 N s/m when the file gives none.
+terra::Soil loadRoverSoil(const std::filesystem::path& file, const description::RoverDescription& desc);
+
+/// One run on soft soil. `at_rest`: the motors held at zero rate (the
+/// default configuration standing on flat ground, L2074).
+description::SimulationResult runRover(const description::RoverDescription& desc, const terra::Soil& soil,
+                                       const description::TerrainSpec& terrain, bool at_rest,
+                                       const RoverRunOptions& options);
+
+/// Steady-state rover slip and sample NFD of one uphill run at `slope_deg`.
+struct SlopeRun {
+  double slope_deg = 0.0;
+  double slip = 0.0;         ///< steady-state rover slip [-]
+  double nfd_sample_N = 0.0;  ///< 1/(p-1) std of the steady mean normal forces [N]
+  bool steady = false;
+};
+SlopeRun runSlope(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
+                  const RoverRunOptions& options);
+
+struct SlopeSearch {
+  double slip_limit = 0.9;      ///< failure: steady slip >= this (L982)
+  double lo_deg = 2.0;          ///< bracket [deg]
+  double hi_deg = 24.0;
+  double tolerance_deg = 0.25;  ///< stop when the bracket is this narrow
+  int parallel = 2;             ///< slopes run at once per round (threads)
+};
+
+struct SlopeLimit {
+  /// Steepest slope with slip < limit [deg]: inside the final bracket, the
+  /// slope where the line through its two (slope, slip) ends crosses the
+  /// limit (a continuous function of the design, which bisection's bracket
+  /// end alone is not: an optimizer needs that). At a bracket end of the
+  /// search interval when not bracketed.
+  double max_slope_deg = 0.0;
+  double lo_deg = 0.0, hi_deg = 0.0;  ///< final bracket: slip(lo) < limit <= slip(hi)
+  double slip_lo = 0.0, slip_hi = 0.0;
+  bool bracketed = false;  ///< false: even lo_deg fails, or hi_deg is climbed
+  std::vector<SlopeRun> runs;  ///< every run, in order
+};
+
+/// Bisection (with `parallel` interior probes per round: the bracket shrinks
+/// by parallel + 1 per round) on the slope angle with dynamic runs. Assumes
+/// the slip rises with the slope; if the probes are not monotone, the new
+/// bracket is the lowest failing probe and the highest passing one below it.
+SlopeLimit maxClimbableSlope(const description::RoverDescription& desc, const terra::Soil& soil,
+                             const SlopeSearch& search, const RoverRunOptions& options);
+
+}  // namespace rover::study::chapter4

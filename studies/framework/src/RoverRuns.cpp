@@ -1,0 +1,112 @@
+#include "rover/studies/chapter4/RoverRuns.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+
+#include "rover/core/Error.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
+
+namespace rover::study::chapter4 {
+
+using namespace rover::description;
+
+namespace {
+constexpr double kDefaultDamping = 600.0;  // [N s/m] rover_sim's default (README "rover_sim")
+}
+
+terra::Soil loadRoverSoil(const std::filesystem::path& file, const RoverDescription& desc) {
+  std::vector<double> widths;
+  for (const Wheel& w : desc.wheels) widths.push_back(w.width);
+  terra::Soil soil = terra::loadSoil(file, widths);
+  // Azimi damping (Eq. 3.9) settles the sinking rover (as rover_sim).
+  if (soil.c_z == 0.0) soil.c_z = kDefaultDamping;
+  return soil;
+}
+
+SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil, const TerrainSpec& terrain,
+                          bool at_rest, const RoverRunOptions& o) {
+  BuildOptions bo;
+  bo.gravity = desc.scenario.gravity;
+  bo.ground = ContactModel::Soil;
+  bo.soil = soil;
+  bo.terrain = terrain;
+  bo.at_rest = at_rest;
+  bo.wheel_options.speed_regularization = at_rest ? 0.02 : 1e-3;  // rover_sim's values (README)
+  const RoverModel model = buildRoverModel(desc, bo);
+  SimulationOptions so;
+  so.duration = o.duration_s;
+  so.integrator.step = o.step_s;
+  so.integrator.absolute_tolerance = 1e-12;  // as rover_sim: a rover at rest barely moves in a step
+  so.settle_s = o.settle_s;
+  so.settle_step = o.settle_step_s;
+  so.window_s = o.window_s;
+  return simulateRover(desc, model, so);
+}
+
+SlopeRun runSlope(const RoverDescription& desc, const terra::Soil& soil, double slope_deg, const RoverRunOptions& o) {
+  TerrainSpec t;
+  t.kind = TerrainSpec::Kind::Slope;
+  t.slope_deg = slope_deg;
+  const SimulationResult r = runRover(desc, soil, t, false, o);
+  return {slope_deg, r.steady.rover_slip, r.steady.nfd_sample, r.steady.reached};
+}
+
+SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& soil, const SlopeSearch& s,
+                             const RoverRunOptions& o) {
+  if (!(s.lo_deg < s.hi_deg) || !(s.tolerance_deg > 0.0) || s.parallel < 1)
+    throw InputError("maxClimbableSlope: need lo < hi, tolerance > 0, parallel >= 1");
+  SlopeLimit out;
+  // Runs a batch of slopes at once (each run builds its own model: no shared state).
+  auto batch = [&](const std::vector<double>& slopes) {
+    std::vector<std::future<SlopeRun>> jobs;
+    for (double a : slopes) jobs.push_back(std::async(std::launch::async, [&, a] { return runSlope(desc, soil, a, o); }));
+    std::vector<SlopeRun> runs;
+    for (auto& j : jobs) runs.push_back(j.get());
+    out.runs.insert(out.runs.end(), runs.begin(), runs.end());
+    return runs;
+  };
+  const auto ends = batch({s.lo_deg, s.hi_deg});
+  SlopeRun lo = ends[0], hi = ends[1];
+  if (lo.slip >= s.slip_limit) {
+    out.max_slope_deg = s.lo_deg;
+    out.lo_deg = out.hi_deg = s.lo_deg;
+    out.slip_lo = out.slip_hi = lo.slip;
+    return out;
+  }
+  if (hi.slip < s.slip_limit) {
+    out.max_slope_deg = s.hi_deg;
+    out.lo_deg = out.hi_deg = s.hi_deg;
+    out.slip_lo = out.slip_hi = hi.slip;
+    return out;
+  }
+  while (hi.slope_deg - lo.slope_deg > s.tolerance_deg) {
+    std::vector<double> probes;
+    for (int k = 1; k <= s.parallel; ++k)
+      probes.push_back(lo.slope_deg + (hi.slope_deg - lo.slope_deg) * k / (s.parallel + 1));
+    const auto runs = batch(probes);
+    // New bracket: the lowest failing probe (or hi) and the highest passing
+    // slope below it.
+    SlopeRun new_hi = hi;
+    for (const SlopeRun& r : runs)
+      if (r.slip >= s.slip_limit) {
+        new_hi = r;
+        break;
+      }
+    SlopeRun new_lo = lo;
+    for (const SlopeRun& r : runs)
+      if (r.slope_deg < new_hi.slope_deg && r.slip < s.slip_limit) new_lo = r;
+    lo = new_lo;
+    hi = new_hi;
+  }
+  out.bracketed = true;
+  out.lo_deg = lo.slope_deg;
+  out.hi_deg = hi.slope_deg;
+  out.slip_lo = lo.slip;
+  out.slip_hi = hi.slip;
+  const double f = (s.slip_limit - lo.slip) / (hi.slip - lo.slip);  // hi.slip >= limit > lo.slip
+  out.max_slope_deg = lo.slope_deg + std::clamp(f, 0.0, 1.0) * (hi.slope_deg - lo.slope_deg);
+  return out;
+}
+
+}  // namespace rover::study::chapter4
