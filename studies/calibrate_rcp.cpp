@@ -193,7 +193,7 @@ class Calibrator {
     e.x = x;
     // The rest run and the 12 deg climb at once, then the slope search (which
     // runs its probes in parallel itself).
-    auto rest = std::async(std::launch::async, [&] {
+    auto rest = std::async(search_.parallel > 1 ? std::launch::async : std::launch::deferred, [&] {
       ch4::RoverRunOptions o = run_;
       o.duration_s = rest_duration_;
       return ch4::runRover(d, soil_flat_, {}, true, o);
@@ -297,6 +297,16 @@ Settings settingsOf(const study::Parameters& p, const desc::RoverDescription& d)
       throw InputError("free: " + name + " is not a design parameter of " + d.file + " (see rover_describe --list-params)");
     s.free.push_back({name, it->value, it->min, it->max});
   }
+  const auto& start = p.numbers("start");
+  if (start.size() != s.free.size())
+    throw InputError("start: need one value per free parameter (" + std::to_string(s.free.size()) + "), got " +
+                     std::to_string(start.size()));
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (start[i] < s.free[i].lo || start[i] > s.free[i].hi)
+      throw InputError("start: " + s.free[i].name + " = " + formatNumber(start[i]) + " is outside its range [" +
+                       formatNumber(s.free[i].lo) + ", " + formatNumber(s.free[i].hi) + "] in " + d.file);
+    s.free[i].start = start[i];
+  }
   s.weights = p.numbers("weights");
   if (s.weights.size() != 4)
     throw InputError("weights: need 4 values (NFD at rest, max slope, NFD at 12 deg, slip at 12 deg), got " +
@@ -322,7 +332,12 @@ struct CalibrateRcp : study::Study {
   void declare(study::Parameters& p) const override {
     p.addText("rover", "rcp", "-", "rover description: a name in data/rovers/ or a path");
     p.addTexts("free", {"main_com_x_m", "side_bogie_pivot_x_m", "main_com_y_m"}, "-",
-               "design parameters calibrated (start = the file's default, bounds = its min/max)");
+               "design parameters calibrated (bounds = the file's min/max)");
+    p.addNumbers("start", {0.0, 0.20, 0.60}, "m",
+                 "start point, one value per free parameter: default the uncalibrated guesses rcp.toml had before "
+                 "the calibration (so the calibration run is reproducible after its result was written into the file)")
+        .atLeast(-10)
+        .atMost(10);
     p.addNumbers("weights", {1.0, 1.0, 1.0, 1.0}, "-",
                  "weights of the squared relative misfits: NFD at rest, max slope, NFD at 12 deg, slip at 12 deg")
         .atLeast(0)
@@ -340,9 +355,13 @@ struct CalibrateRcp : study::Study {
     p.addText("soil_slope12", "table4_4_case2", "-", "soil of the Table 4.5 case 2 target (Table 4.4 case 2, L1218)");
     p.addNumber("slope12_deg", 12.0, "deg", "slope of Table 4.5 case 2 (Table 4.4)").atLeast(0).atMost(45);
     p.addNumber("slip_limit", 0.9, "-", "max-slope failure criterion: steady slip >= this (L982)").above(0).below(1);
-    p.addNumber("slope_lo", 4.0, "deg", "bisection bracket, low end").atLeast(0).atMost(45);
-    p.addNumber("slope_hi", 20.0, "deg", "bisection bracket, high end").atLeast(0).atMost(45);
-    p.addNumber("slope_tolerance", 0.3, "deg", "bisection stops at this bracket width").above(0).atMost(20);
+    p.addNumber("slope_lo", 6.0, "deg", "bisection bracket, low end").atLeast(0).atMost(45);
+    p.addNumber("slope_hi", 19.5, "deg", "bisection bracket, high end").atLeast(0).atMost(45);
+    p.addNumber("slope_tolerance", 0.6, "deg",
+                "bisection stops at this bracket width (the slope inside it is interpolated linearly in the slip)").above(0).atMost(20);
+    p.addInteger("slope_parallel", 2, "-", "slopes simulated at once in each bisection round (threads of one evaluation)")
+        .atLeast(1)
+        .atMost(16);
     p.addNumber("duration", 4.0, "s", "simulated time of each climb (steady state by the 0.5 s window criterion)")
         .atLeast(1)
         .atMost(60);
@@ -361,6 +380,7 @@ struct CalibrateRcp : study::Study {
     search.slip_limit = p.number("slip_limit");
     search.lo_deg = p.number("slope_lo");
     search.hi_deg = p.number("slope_hi");
+    search.parallel = static_cast<int>(p.integer("slope_parallel"));
     search.tolerance_deg = fast ? std::max(3.0, p.number("slope_tolerance")) : p.number("slope_tolerance");
     if (!(search.lo_deg < search.hi_deg)) throw InputError("slope_lo must be below slope_hi");
     ch4::RoverRunOptions run;

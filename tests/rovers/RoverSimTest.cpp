@@ -100,7 +100,7 @@ TEST(RoverSim, ListParamsPrintsOneLinePerParameter) {
     EXPECT_LE(def, hi);
     ++n;
   }
-  EXPECT_EQ(n, 10);  // the ten [[parameters]] of rcp.toml
+  EXPECT_EQ(n, 11);  // the eleven [[parameters]] of rcp.toml
 }
 
 TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {

@@ -184,6 +184,72 @@ const std::map<std::string, SmokeCase>& smokeCases() {
             EXPECT_EQ(r.text(*x, "within_resolution"), "1");
           }
         }}},
+      {"calibrate_rcp",
+       {{"grid=fast", "max_evaluations=1", "slope_parallel=1"},
+        "Section 4.4 (Eq. 4.2) and the statics of the default configuration: the NFD reported is the sample std of "
+        "the six normal forces, which carry the rover's weight, port = starboard",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 1u);
+          const CsvRow& x = *r.ok().front();
+          std::vector<double> f;
+          for (const char* w : {"front_starboard", "middle_starboard", "front_port", "middle_port", "rear_starboard",
+                                "rear_port"})
+            f.push_back(r.num(x, std::string("rest_wheel_") + w + "_N"));
+          double mean = 0.0, ss = 0.0;
+          for (double v : f) mean += v / 6.0;
+          for (double v : f) ss += (v - mean) * (v - mean);
+          EXPECT_NEAR(r.num(x, "nfd_rest_N"), std::sqrt(ss / 5.0), 1e-9 * mean);
+          EXPECT_NEAR(r.num(x, "nfd_rest_population_N"), std::sqrt(ss / 6.0), 1e-9 * mean);
+          // 145.229 kg x 9.81 (rcp.toml header, L1584); at rest on soil within 1 %.
+          EXPECT_NEAR(6.0 * mean, 1424.7, 0.01 * 1424.7);
+          for (int k : {0, 1, 4}) EXPECT_NEAR(f[k], f[k + (k == 4 ? 1 : 2)], 1e-6 * mean) << k;
+          // The dynamic rest NFD agrees with the static solver's (an independent path from the design pose)
+          // within 10 %: the wheels sink in and the bogies turn, which moves the contact points (about 5 % at the
+          // calibrated geometry, where the front wheels carry little).
+          EXPECT_NEAR(r.num(x, "nfd_rest_N"), r.num(x, "nfd_static_N"), 0.10 * r.num(x, "nfd_static_N"));
+          const double slip = r.num(x, "slip_slope12");
+          EXPECT_GT(slip, 0.0);
+          EXPECT_LT(slip, 1.0);
+          EXPECT_TRUE(fs::exists(dir / "calibration.json"));
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"nfd_slope_slip",
+       {{"payload_x=-0.525,0.55", "duration=2"},
+        "Section 4.5.1: moving the payload forward loads the front wheels; on the slope the normal forces carry "
+        "the weight's component normal to the slope",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 2u);
+          const CsvRow& rear = r.row({{"payload_x_m", "-0.525"}});
+          const CsvRow& front = r.row({{"payload_x_m", "0.55"}});
+          EXPECT_GT(r.num(front, "front_N"), r.num(rear, "front_N"));
+          EXPECT_GT(r.num(rear, "rear_N"), r.num(front, "rear_N"));
+          for (const CsvRow* x : r.ok()) {
+            const double n = 2.0 * (r.num(*x, "front_N") + r.num(*x, "middle_N") + r.num(*x, "rear_N"));
+            EXPECT_NEAR(n, 1424.7 * std::cos(10.0 * M_PI / 180.0), 0.05 * 1424.7);
+            EXPECT_GT(r.num(*x, "slip"), 0.0);
+            EXPECT_LT(r.num(*x, "slip"), 1.0);
+          }
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"max_slope_vs_nfd",
+       {{"payload_x=0.55", "slope_lo=10", "slope_hi=18", "slope_tolerance=5", "duration=2", "rest_duration=1"},
+        "Sections 4.5.2 and 4.6.3: with the middle wheels carrying most (L1204), a bogie torque that moves load "
+        "from the middle to the front wheels lowers the NFD; the max slope lies in the searched bracket",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 3u);
+          const CsvRow& torque = r.row({{"case", "forward_torque"}});
+          const CsvRow& plain = r.row({{"case", "payload"}});
+          EXPECT_LT(r.num(torque, "nfd_rest_N"), r.num(plain, "nfd_rest_N"));
+          for (const CsvRow* x : r.ok()) {
+            EXPECT_GE(r.num(*x, "max_slope_deg"), 10.0);
+            EXPECT_LE(r.num(*x, "max_slope_deg"), 18.0);
+            if (r.num(*x, "bracketed") == 1.0) {
+              EXPECT_GE(r.num(*x, "max_slope_deg"), r.num(*x, "bracket_lo_deg"));
+              EXPECT_LE(r.num(*x, "max_slope_deg"), r.num(*x, "bracket_hi_deg"));
+            }
+          }
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
       {"com_optimum",
        {{"rovers=juno", "accelerations=0,1", "grid_points=101"},
         "Section 3.5 (Eqs. 3.25-3.26): the optimum equalizes the observative normal reactions; at constant speed "

@@ -60,21 +60,26 @@ SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& so
   // Runs a batch of slopes at once (each run builds its own model: no shared state).
   auto batch = [&](const std::vector<double>& slopes) {
     std::vector<std::future<SlopeRun>> jobs;
-    for (double a : slopes) jobs.push_back(std::async(std::launch::async, [&, a] { return runSlope(desc, soil, a, o); }));
+    const auto policy = s.parallel > 1 ? std::launch::async : std::launch::deferred;
+    for (double a : slopes) jobs.push_back(std::async(policy, [&, a] { return runSlope(desc, soil, a, o); }));
     std::vector<SlopeRun> runs;
     for (auto& j : jobs) runs.push_back(j.get());
     out.runs.insert(out.runs.end(), runs.begin(), runs.end());
     return runs;
   };
+  // Climbed: steady slip below the limit. A slip below -1 (the body moving
+  // forward at more than twice the rims' speed) is no climb either: the rover
+  // tipped over or tumbled.
+  auto fails = [&](const SlopeRun& r) { return !(r.slip < s.slip_limit && r.slip > -1.0); };
   const auto ends = batch({s.lo_deg, s.hi_deg});
   SlopeRun lo = ends[0], hi = ends[1];
-  if (lo.slip >= s.slip_limit) {
+  if (fails(lo)) {
     out.max_slope_deg = s.lo_deg;
     out.lo_deg = out.hi_deg = s.lo_deg;
     out.slip_lo = out.slip_hi = lo.slip;
     return out;
   }
-  if (hi.slip < s.slip_limit) {
+  if (!fails(hi)) {
     out.max_slope_deg = s.hi_deg;
     out.lo_deg = out.hi_deg = s.hi_deg;
     out.slip_lo = out.slip_hi = hi.slip;
@@ -89,13 +94,13 @@ SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& so
     // slope below it.
     SlopeRun new_hi = hi;
     for (const SlopeRun& r : runs)
-      if (r.slip >= s.slip_limit) {
+      if (fails(r)) {
         new_hi = r;
         break;
       }
     SlopeRun new_lo = lo;
     for (const SlopeRun& r : runs)
-      if (r.slope_deg < new_hi.slope_deg && r.slip < s.slip_limit) new_lo = r;
+      if (r.slope_deg < new_hi.slope_deg && !fails(r)) new_lo = r;
     lo = new_lo;
     hi = new_hi;
   }
@@ -104,7 +109,8 @@ SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& so
   out.hi_deg = hi.slope_deg;
   out.slip_lo = lo.slip;
   out.slip_hi = hi.slip;
-  const double f = (s.slip_limit - lo.slip) / (hi.slip - lo.slip);  // hi.slip >= limit > lo.slip
+  // hi failed by its slip (>= limit > lo.slip) or by tipping (then the bracket's low end).
+  const double f = hi.slip >= s.slip_limit ? (s.slip_limit - lo.slip) / (hi.slip - lo.slip) : 0.0;
   out.max_slope_deg = lo.slope_deg + std::clamp(f, 0.0, 1.0) * (hi.slope_deg - lo.slope_deg);
   return out;
 }

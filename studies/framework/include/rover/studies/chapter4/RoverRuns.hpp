@@ -53,10 +53,12 @@ SlopeRun runSlope(const description::RoverDescription& desc, const terra::Soil& 
                   const RoverRunOptions& options);
 
 struct SlopeSearch {
-  double slip_limit = 0.9;      ///< failure: steady slip >= this (L982)
-  double lo_deg = 2.0;          ///< bracket [deg]
-  double hi_deg = 24.0;
-  double tolerance_deg = 0.25;  ///< stop when the bracket is this narrow
+  /// Failure: steady slip >= this (L982), or below -1 (the body faster than
+  /// twice its rims: the rover tipped over or tumbled, no climb).
+  double slip_limit = 0.9;
+  double lo_deg = 6.0;          ///< bracket [deg]
+  double hi_deg = 19.5;
+  double tolerance_deg = 0.6;   ///< stop when the bracket is this narrow
   int parallel = 2;             ///< slopes run at once per round (threads)
 };
 
