@@ -14,8 +14,11 @@
 // `duration` s (chapter4::runSlope, rover_sim's settings).
 //
 // thesis_comparison.csv: one trend row, "lower NFD, lower slip", held when
-// Spearman's rank correlation of (NFD, slip) over the points is positive;
-// its value is in the note.
+// Spearman's rank correlation of (NFD, slip) over the points with a steady
+// climb (steady state reached, 0 <= slip < 1) is positive; its value is in
+// the note. Points where the rover slid back (slip > 1) or tipped are
+// plotted apart.
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -86,25 +89,32 @@ struct NfdSlopeSlip : study::Study {
     const CsvTable& t = r.results();
     const std::size_t st = t.column("status"), nc = t.column("nfd_N"), sc = t.column("slip"),
                       xc = t.column("payload_x_m");
-    PlotSeries pts{"payload positions", {}, {}, "points"};
+    // A climb: steady state reached with 0 <= slip < 1. Otherwise the rover
+    // slid back down (slip > 1) or tipped; such points are plotted apart and
+    // left out of the trend.
+    const std::size_t stc = t.column("steady");
+    PlotSeries pts{"climbs", {}, {}, "points"}, lost{"no steady climb (slid back or tipped)", {}, {}, "points"};
     PlotSeries nfd{"NFD", {}, {}, "linespoints"};
     for (const CsvRow& row : t.rows())
       if (row.fields[st] == "ok") {
-        pts.x.push_back(t.number(row, nc));
-        pts.y.push_back(t.number(row, sc));
+        const double n = t.number(row, nc), slip = t.number(row, sc);
+        const bool climb = t.number(row, stc) == 1.0 && slip >= 0.0 && slip < 1.0;
+        (climb ? pts : lost).x.push_back(n);
+        (climb ? pts : lost).y.push_back(std::clamp(slip, -0.1, 1.1));
         nfd.x.push_back(t.number(row, xc));
-        nfd.y.push_back(t.number(row, nc));
+        nfd.y.push_back(n);
       }
     r.plot("slip_vs_nfd", {"RCP on a " + formatNumber(r.params().number("slope_deg")) + " deg slope, soil " +
                                r.params().text("soil") + " (Fig. 4.11)",
-                           "NFD [N]", "Slip [-]", {pts}, "top left", {}});
+                           "NFD [N]", "Slip [-] (clamped to [-0.1, 1.1])", {pts, lost}, "top left", {}});
     r.plot("nfd_vs_payload_x", {"NFD vs payload position", "Payload x [m]", "NFD [N]", {nfd}, "top left", {}});
     const double rho = pts.x.size() >= 2 ? opt::spearman(pts.x, pts.y) : std::nan("");
     study::writeThesisComparison(
         r.dir() / "thesis_comparison.csv",
         {study::trendRow("lower NFD, lower slip on the 10 deg slope (Fig. 4.11)", rho > 0.0,
-                         "Spearman rank correlation of (NFD, slip) over " + std::to_string(pts.x.size()) +
-                             " payload positions = " + formatNumber(rho) + "; thesis L978")});
+                         "Spearman rank correlation of (NFD, slip) over the " + std::to_string(pts.x.size()) +
+                             " payload positions with a steady climb = " + formatNumber(rho) + " (" +
+                             std::to_string(lost.x.size()) + " without: slid back or tipped); thesis L978")});
   }
 };
 
