@@ -79,9 +79,11 @@ TEST(DesignParameters, MovingAPivotCarriesTheAnchoredActuatorPoints) {
   const RoverDescription e = applyDesignParameters(d, {{"side_bogie_pivot_x_m", 0.3}});
   for (const char* j : {"bogie_joint_starboard", "bogie_joint_port"})
     EXPECT_DOUBLE_EQ(e.joints[static_cast<std::size_t>(e.joint(j))].point_W.x(), 0.3);
+  // The actuator ends move with the pivot, by as much as it moved from the file's value.
+  const double moved = 0.3 - d.joints[static_cast<std::size_t>(d.joint("bogie_joint_starboard"))].point_W.x();
   for (std::size_t a = 0; a < d.actuators.size(); ++a) {
-    EXPECT_NEAR(e.actuators[a].p1.point_W.x() - d.actuators[a].p1.point_W.x(), 0.1, 1e-12);
-    EXPECT_NEAR(e.actuators[a].p2.point_W.x() - d.actuators[a].p2.point_W.x(), 0.1, 1e-12);
+    EXPECT_NEAR(e.actuators[a].p1.point_W.x() - d.actuators[a].p1.point_W.x(), moved, 1e-12);
+    EXPECT_NEAR(e.actuators[a].p2.point_W.x() - d.actuators[a].p2.point_W.x(), moved, 1e-12);
   }
 }
 

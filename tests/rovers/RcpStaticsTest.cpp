@@ -205,7 +205,8 @@ TEST(StaticWheelLoads, ActuatorForceActsAsItsMomentAboutThePivot) {
   EXPECT_NEAR(std::abs(Mz), F * 0.1996, 0.01 * F);  // moment arm ~0.2 m at the design pose
   // The file's bogie torques act about -z.
   const auto Nt = byName(staticWheelLoads(applyDesignParameters(d, {{"bogie_torque_Nm", -Mz}}), kG));
-  for (const auto& [name, value] : Na) EXPECT_NEAR(Nt.at(name), value, 1e-9 * value) << name;
+  // (At the calibrated geometry 400 N lifts the rear wheels: negative loads, so the tolerance takes |value|.)
+  for (const auto& [name, value] : Na) EXPECT_NEAR(Nt.at(name), value, 1e-9 * std::abs(value)) << name;
 }
 
 TEST(StaticWheelLoads, PositiveBogieTorqueMovesLoadFromMiddleToFront) {

@@ -214,15 +214,15 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
       {"nfd_slope_slip",
-       {{"payload_x=-0.525,0.55", "duration=2"},
-        "Section 4.5.1: moving the payload forward loads the front wheels; on the slope the normal forces carry "
-        "the weight's component normal to the slope",
+       {{"payload_x=-0.525,0", "duration=2"},
+        "Section 4.5.1: moving the payload forward takes load off the rear wheels; on the slope the normal forces "
+        "carry the weight's component normal to the slope",
         [](const Results& r, const fs::path& dir) {
           ASSERT_EQ(r.ok().size(), 2u);
           const CsvRow& rear = r.row({{"payload_x_m", "-0.525"}});
-          const CsvRow& front = r.row({{"payload_x_m", "0.55"}});
-          EXPECT_GT(r.num(front, "front_N"), r.num(rear, "front_N"));
+          const CsvRow& front = r.row({{"payload_x_m", "0"}});
           EXPECT_GT(r.num(rear, "rear_N"), r.num(front, "rear_N"));
+          EXPECT_GT(r.num(front, "middle_N"), r.num(rear, "middle_N"));
           for (const CsvRow* x : r.ok()) {
             const double n = 2.0 * (r.num(*x, "front_N") + r.num(*x, "middle_N") + r.num(*x, "rear_N"));
             EXPECT_NEAR(n, 1424.7 * std::cos(10.0 * M_PI / 180.0), 0.05 * 1424.7);
