@@ -347,7 +347,7 @@ struct CalibrateRcp : study::Study {
     p.addInteger("max_evaluations", 40, "-", "optimizer budget = sweep points").atLeast(1).atMost(1000);
     p.addText("grid", "full", "-", "fast: at most 3 evaluations, 2 s runs, 3 deg slope tolerance (smoke test)")
         .oneOf({"full", "fast"});
-    p.addNumber("x_tolerance", 0.003, "m", "NLopt absolute x tolerance").above(0).atMost(1);
+    p.addNumber("x_tolerance", 0.003, "m", "NLopt absolute x tolerance").atLeast(1e-6).atMost(1);
     p.addNumber("f_tolerance", 1e-4, "-", "NLopt absolute objective tolerance").atLeast(0).atMost(1);
     p.addNumber("initial_step", 0.15, "-", "initial simplex step, fraction of each bound range").above(0).atMost(1);
     p.addNumber("omega", 0.4, "rad/s", "wheel rate (L976, L1218)").atLeast(0.01).atMost(20);

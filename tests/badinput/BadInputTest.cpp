@@ -137,7 +137,7 @@ const std::vector<StudyParams> kStudies{
     {"multipass_fig447", "duration", "wheel_radius", "soil"},
     {"multipass_optimum", "wheel_radius", "max_wheel_load", "soils", "no_such_file,B"},
     {"radius_sweep", "radii", "radii", "rover"},
-    {"calibrate_rcp", "weights", "x_tolerance", "soil"},
+    {"calibrate_rcp", "weights", "omega", "soil"},
     {"nfd_slope_slip", "payload_x", "omega", "soil"},
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"example_sinkage", "slip", "", "soils"},
