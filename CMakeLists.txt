@@ -53,3 +53,5 @@ endif()
 if(ROVER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(RoverInstall)

@@ -8,6 +8,13 @@ function(rover_add_bench name library)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${library} benchmark::benchmark rover_warnings)
   target_compile_definitions(${name} PRIVATE ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  # The test command builds the benchmarks too (they must compile in CI) but
+  # does not time them: this smoke test only checks that the executable
+  # starts and registers its benchmarks (label `bench`, well under a second).
+  if(ROVER_BUILD_TESTS)
+    add_test(NAME bench.${name}.Registers COMMAND ${name} --benchmark_list_tests=true)
+    set_tests_properties(bench.${name}.Registers PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "BM_")
+  endif()
 endfunction()
 
 rover_add_bench(terramechanics_bench engine)  # issue 3: force evaluations and quasi-static solves

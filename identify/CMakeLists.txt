@@ -6,7 +6,9 @@ if(NOT IDENTIFY_SOURCES)
 endif()
 add_library(identify ${IDENTIFY_SOURCES})
 add_library(rover::identify ALIAS identify)
-target_include_directories(identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(identify PUBLIC engine Ceres::ceres PRIVATE Boost::headers rover_warnings)
+set_target_properties(identify PROPERTIES OUTPUT_NAME rover_identify)
+target_include_directories(identify PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(identify PUBLIC engine Ceres::ceres PRIVATE Boost::headers $<BUILD_INTERFACE:rover_warnings>)
 
 rover_add_apps(identify)

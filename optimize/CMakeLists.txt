@@ -7,9 +7,11 @@ if(NOT OPTIMIZE_SOURCES)
 endif()
 add_library(optimize ${OPTIMIZE_SOURCES})
 add_library(rover::optimize ALIAS optimize)
-target_include_directories(optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(optimize PROPERTIES OUTPUT_NAME rover_optimize)
+target_include_directories(optimize PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(optimize
   PUBLIC engine OpenMP::OpenMP_CXX Boost::headers
-  PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads rover_warnings)
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads $<BUILD_INTERFACE:rover_warnings>)
 
 rover_add_apps(optimize)

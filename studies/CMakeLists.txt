@@ -12,16 +12,19 @@ endif()
 file(GLOB STUDIES_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/src/*.cpp)
 add_library(studies_framework STATIC ${STUDIES_FRAMEWORK_SOURCES})
 add_library(rover::studies ALIAS studies_framework)
-target_include_directories(studies_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/framework/include)
+target_include_directories(studies_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/framework/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(studies_framework PROPERTIES EXPORT_NAME studies OUTPUT_NAME rover_studies)
 target_link_libraries(studies_framework
   PUBLIC optimize engine nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus rover_warnings)
+  PRIVATE $<BUILD_INTERFACE:rover_cli> CLI11::CLI11 tomlplusplus::tomlplusplus $<BUILD_INTERFACE:rover_warnings>)
 target_compile_definitions(studies_framework PRIVATE
   ROVER_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
   ROVER_STUDIES_HAVE_MPI=$<BOOL:${ROVER_HAVE_MPI}>)
 
 add_library(studies_main STATIC framework/main/StudyMain.cpp)
-target_link_libraries(studies_main PUBLIC studies_framework PRIVATE rover_warnings)
+target_link_libraries(studies_main PUBLIC studies_framework PRIVATE $<BUILD_INTERFACE:rover_warnings>)
+set_target_properties(studies_main PROPERTIES EXPORT_NAME studies_main OUTPUT_NAME rover_studies_main)
 
 # One object library per study (compiled once), linked into the study's own
 # executable, the index and the MPI runner.
@@ -70,6 +73,12 @@ endif()
 # The studies test suite (tests/studies, defined after this directory) runs
 # these executables: build them with it.
 set_property(GLOBAL PROPERTY ROVER_STUDY_TARGETS ${ROVER_STUDY_TARGETS})
+# Installed (cmake/RoverInstall.cmake): the index, the predefined studies, studies_mpi.
+set(_installed studies ${ROVER_PREDEFINED_STUDIES})
+if(ROVER_HAVE_MPI)
+  list(APPEND _installed studies_mpi)
+endif()
+set_property(GLOBAL PROPERTY ROVER_INSTALLED_STUDIES ${_installed})
 function(rover_studies_test_dependencies)
   get_property(targets GLOBAL PROPERTY ROVER_STUDY_TARGETS)
   if(TARGET studies_tests)

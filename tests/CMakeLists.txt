@@ -1,6 +1,40 @@
 # GoogleTest suites, one executable per module (sources by glob: drop a
 # *Test.cpp into the module's folder and re-run cmake), registered with CTest
 # through gtest_discover_tests.
+#
+# Each engine suite links only its module's library (rover::multibody, ...),
+# so a test needing another module says so here.
+#
+# Build time (issue 18): the suites are unity builds (ROVER_UNITY_TESTS, ON by
+# default): CMake compiles them in batches of ROVER_UNITY_TESTS_BATCH files, so
+# GoogleTest, Eigen and the engine headers are parsed once per batch instead of
+# once per file. A test file's helpers live in an anonymous namespace (or are
+# static) and may share a name with another file's only if they are the same
+# entity; a file that cannot join a batch is listed in ROVER_UNITY_SKIP
+# below. -DROVER_UNITY_TESTS=OFF compiles file by file (quicker rebuilds while
+# editing one test).
+option(ROVER_UNITY_TESTS "Compile the test suites as unity builds (batches)" ON)
+set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
+# Files with a file-local helper of the same name and signature as one in
+# another file of their batch (soilB(), kWheel, run(), ...): compiled on their
+# own. Renaming the helper lets a file join a batch again; a new file that
+# collides fails to compile with "redefinition of '{anonymous}::...'": add it here.
+set(ROVER_UNITY_SKIP
+  multibody/BricardTest.cpp
+  multibody/FreeBodyTest.cpp
+  optimize/LoadConcavityTest.cpp
+  optimize/LoadQuasiStaticCurveTest.cpp
+  optimize/MultipassOptimumTest.cpp
+  rovers/PlanarRoverFileTest.cpp
+  rovers/RcpStaticsTest.cpp
+  rovers/RoverSimTest.cpp
+  studies/RunLockTest.cpp
+  terramechanics/RegimesTest.cpp
+  terramechanics/SingleWheelToolTest.cpp
+  wheelsoil/WheelSoilJacobianTest.cpp
+  wheelsoil/WheelSoilLateralTest.cpp
+)
+
 function(rover_add_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
@@ -11,13 +45,21 @@ function(rover_add_test_suite name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  set_target_properties(${name} PROPERTIES
+    UNITY_BUILD ${ROVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${ROVER_UNITY_TESTS_BATCH})
+  foreach(src ${sources})
+    file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+    if(rel IN_LIST ROVER_UNITY_SKIP)
+      set_source_files_properties(${src} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endforeach()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
 endfunction()
 
-rover_add_test_suite(core_tests core engine)
-rover_add_test_suite(terramechanics_tests terramechanics engine)
-rover_add_test_suite(multibody_tests multibody engine)
-rover_add_test_suite(wheelsoil_tests wheelsoil engine)
+rover_add_test_suite(core_tests core rover::core rover_cli)
+rover_add_test_suite(terramechanics_tests terramechanics rover::terramechanics)
+rover_add_test_suite(multibody_tests multibody rover::multibody rover::wheelsoil)
+rover_add_test_suite(wheelsoil_tests wheelsoil rover::wheelsoil)
 rover_add_test_suite(optimize_tests optimize optimize)
 rover_add_test_suite(identify_tests identify identify)
 rover_add_test_suite(rovers_tests rovers engine optimize)
@@ -50,3 +92,14 @@ if(TARGET badinput_tests)
     add_dependencies(badinput_tests ${study_targets})
   endif()
 endif()
+
+# Issue 18: `cmake --install` into a scratch prefix, then a project outside
+# the tree (tests/install: find_package(roverkit), one study source) built
+# against it and run on the installed data. Label `install`; about one study
+# compile and link.
+add_test(NAME install.OutOfTreeStudy
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+    -DCXX=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/InstallTest.cmake)
+set_tests_properties(install.OutOfTreeStudy PROPERTIES LABELS install TIMEOUT 900)

@@ -1,5 +1,7 @@
 #include "rover/identify/FitReport.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <map>

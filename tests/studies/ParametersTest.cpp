@@ -1,6 +1,7 @@
 // Study parameters (studies/framework Parameters.hpp): --set and TOML config
 // parsing, precedence, constraints, error locations, JSON round trip.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <limits>
 #include <sstream>

@@ -1,5 +1,7 @@
 #include "rover/core/Provenance.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
 #include <ctime>

@@ -1,5 +1,7 @@
 #include "rover/studies/Parameters.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <toml++/toml.h>
 
 #include <algorithm>

@@ -1,5 +1,7 @@
 #include "rover/studies/StudyRunner.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>

@@ -2,7 +2,7 @@
 /// \file Provenance.hpp
 /// What every meta.json / fit.json records about the run that produced it.
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the full header only where JSON is built or read (build time, issue 18)
 
 namespace rover {
 

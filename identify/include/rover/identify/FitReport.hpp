@@ -12,7 +12,7 @@
 /// Every file is written atomically.
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the full header only where JSON is built or read (build time, issue 18)
 #include <string>
 
 #include "rover/core/Plot.hpp"

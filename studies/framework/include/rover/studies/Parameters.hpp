@@ -21,7 +21,7 @@
 
 #include <deque>
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the full header only where JSON is built or read (build time, issue 18)
 #include <optional>
 #include <ostream>
 #include <string>

@@ -12,9 +12,10 @@
 ///     the root table);
 ///   - a missing required table: line 1.
 ///
-/// toml++ types appear in this interface, so include it only from sources of
-/// the engine library (which links toml++); other modules read input files
-/// through the engine's loaders (loadSoil, loadRover, ...).
+/// toml++ types appear in this interface, so it lives in engine/internal/
+/// (target rover_toml_fields, not installed) and is included only from the
+/// sources of the engine's readers; other modules read input files through
+/// the engine's loaders (loadSoil, loadRover, ...).
 ///
 /// Cost: each call is one hash lookup in the table; nothing is cached.
 
