@@ -19,12 +19,18 @@ set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
 # another file of their batch (soilB(), kWheel, run(), ...): compiled on their
 # own. Renaming the helper lets a file join a batch again; a new file that
 # collides fails to compile with "redefinition of '{anonymous}::...'": add it here.
+# The same for using-directives: rovers/ has both rover::rovers::RoverDescription
+# (planar) and rover::description::RoverDescription (3-D), so the files with
+# `using namespace rover::description` compile alone.
 set(ROVER_UNITY_SKIP
   multibody/BricardTest.cpp
   multibody/FreeBodyTest.cpp
   optimize/LoadConcavityTest.cpp
   optimize/LoadQuasiStaticCurveTest.cpp
   optimize/MultipassOptimumTest.cpp
+  rovers/DescriptionFileTest.cpp
+  rovers/DescriptionParametersTest.cpp
+  rovers/RoverBuilderTest.cpp
   rovers/PlanarRoverFileTest.cpp
   rovers/RcpStaticsTest.cpp
   rovers/RoverSimTest.cpp
