@@ -66,9 +66,11 @@ END {
   exit bad
 }
 ]=])
-execute_process(COMMAND ${AWK} -F, ${check} ${WORK_DIR}/out/results.csv RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+file(WRITE ${WORK_DIR}/check.awk "${check}")  # a file: the program has semicolons
+execute_process(COMMAND ${AWK} -F, -f ${WORK_DIR}/check.awk ${WORK_DIR}/out/results.csv
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "results.csv of the installed study:\n${out}")
+  message(FATAL_ERROR "results.csv of the installed study:\n${out}${err}")
 endif()
 message(STATUS "installed roverkit: out-of-tree study built and checked")
 file(REMOVE_RECURSE ${WORK_DIR})
