@@ -5,11 +5,19 @@
 //   BM_RoverLikeTree28FactorEveryStep  the same with refactor_interval = 1: the
 //                         lead matrix is factored at every step, so the gain of
 //                         reusing a factorization is the difference of the two
+//   BM_SoftSoilRover28    the RCP of data/rovers/rcp.toml built by buildRoverModel
+//                         (28 bodies, 159 equations) on soil A, 10 degree slope,
+//                         six WheelSoilForce wheels with the Ishigami (2007)
+//                         lateral force, wheels under torque-limited velocity
+//                         motors; default integrator options (Auto -> Newton)
 // The stage benchmarks (BM_Stage*) split the rover step into its parts.
 #include <benchmark/benchmark.h>
 
 #include "rover/multibody/Simulator.hpp"
 #include "rover/multibody/SyntheticModels.hpp"
+#include "rover/rovers/description/RoverDescriptionFile.hpp"
+#include "rover/rovers/description/RoverModel.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
 
 #include <algorithm>
 #include <vector>
@@ -108,6 +116,75 @@ static void BM_RoverLikeTree28FactorEveryStep(benchmark::State& state) {
       benchmark::Counter(1e-3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RoverLikeTree28FactorEveryStep)->Unit(benchmark::kMicrosecond);
+
+// The RCP on soft soil (issue 13 item 9). Wheel motors: the description's
+// lock motors (omega = 0.4 rad/s) replaced by Eq. (4.4) velocity motors,
+// omega_ref = 0.4 rad/s, k = 1000 N m s/rad, T_lim = 40 N m: the steepest
+// wheel torque on this slope is ~25 N m (middle wheels), so the motors stay
+// below their limit with a droop of ~25/1000 = 0.025 rad/s (6 %); a stiff
+// gain and a limit well above the need, as a geared wheel drive would have
+// (THESIS_CH4 A10: T_lim is not given; 24 N m is the step-climbing figure).
+// Soil A with the rover_sim default Azimi damping c_z = 600 N s/m (the file
+// gives none). Set-up (not timed): 0.2 s at 0.1 ms and 2.8 s at 1 ms from
+// the design pose, the wheels sink in and the rover reaches steady
+// climbing (rover_sim's steady-state criterion holds from 1.2 s on this case); then each
+// iteration is one 1 ms step. Counters are per timed step (caps: corrector
+// and ALF cap hits in the timed steps, must be 0).
+static void BM_SoftSoilRover28(benchmark::State& state) {
+  using namespace rover::description;
+  RoverDescription d = readRoverDescription(ROVER_SOURCE_DIR "/data/rovers/rcp.toml");
+  for (Motor& m : d.motors)
+    for (const Wheel& w : d.wheels)
+      if (w.joint == m.joint) {
+        m.kind = Motor::Kind::Velocity;
+        m.omega = 0.4;
+        m.k = 1000.0;
+        m.T_lim = 40.0;
+      }
+  BuildOptions bo;
+  bo.gravity = d.scenario.gravity;
+  bo.terrain.kind = TerrainSpec::Kind::Slope;
+  bo.terrain.slope_deg = 10.0;
+  std::vector<double> widths;
+  for (const Wheel& w : d.wheels) widths.push_back(w.width);
+  bo.soil = rover::terra::loadSoil(ROVER_SOURCE_DIR "/data/soils/A.toml", widths);
+  if (bo.soil.c_z == 0.0) bo.soil.c_z = 600.0;
+  bo.wheel_options.lateral = rover::terra::LateralModel::Ishigami2007;
+  const RoverModel model = buildRoverModel(d, bo);
+  IntegratorOptions io;  // defaults: trapezoidal, Auto corrector
+  io.step = 1e-3;
+  Simulator sim(*model.system, FormulationOptions{}, io);
+  sim.setWarningHandler({});
+  State s = model.system->initialState();
+  // rover_sim's start-up: 0.2 s at 0.1 ms while the wheels sink in (from
+  // the design pose at 1 ms the corrector fails on the first steps), then
+  // 1 ms; the fixed point chosen at 0.1 ms fails at 1 ms (h k / J = 25 for
+  // these motors) and Auto switches to Newton there.
+  sim.integratorOptions().step = 1e-4;
+  sim.initialize(s);
+  for (int k = 0; k < 2000; ++k) sim.step(s);
+  sim.integratorOptions().step = 1e-3;
+  for (int k = 0; k < 2800; ++k) sim.step(s);
+  const SimulatorStats before = sim.stats();
+  for (auto _ : state) {
+    sim.step(s);
+    benchmark::DoNotOptimize(s.q.data());
+  }
+  const SimulatorStats& st = sim.stats();
+  const double steps = static_cast<double>(std::max<long>(st.steps - before.steps, 1));
+  state.counters["corr_it"] = static_cast<double>(st.corrector_iterations - before.corrector_iterations) / steps;
+  state.counters["alf_it"] = static_cast<double>(st.formulation_iterations - before.formulation_iterations) / steps;
+  state.counters["factor"] = static_cast<double>(st.factorizations - before.factorizations) / steps;
+  state.counters["newton_f"] = static_cast<double>(st.newton_factorizations - before.newton_factorizations) / steps;
+  state.counters["jac"] = static_cast<double>(st.jacobian_evaluations - before.jacobian_evaluations) / steps;
+  state.counters["caps"] = static_cast<double>(st.corrector_cap_hits + st.formulation_cap_hits -
+                                               before.corrector_cap_hits - before.formulation_cap_hits);
+  state.counters["setup_caps"] = static_cast<double>(before.corrector_cap_hits + before.formulation_cap_hits);
+  state.counters["newton"] = sim.newtonActive() ? 1.0 : 0.0;
+  state.counters["realtime_x"] =
+      benchmark::Counter(1e-3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SoftSoilRover28)->Unit(benchmark::kMicrosecond);
 
 // ---- stages of the rover step
 // The rover-like tree at its initial state with all its terms evaluated:

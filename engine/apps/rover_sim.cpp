@@ -256,8 +256,9 @@ int main(int argc, char** argv) {
       pn.series.push_back(std::move(a));
       ps.series.push_back(std::move(b));
     }
-    writePlot(out_dir, "normal_forces", pn);
-    writePlot(out_dir, "slip", ps, true);
+    // One gnuplot process for both figures (its start-up is a fair part of the
+    // tool's wall time on a 10 s run).
+    writePlots(out_dir, {{"normal_forces", std::move(pn)}, {"slip", std::move(ps)}});
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     json sum;

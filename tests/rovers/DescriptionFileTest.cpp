@@ -333,6 +333,13 @@ TEST(DescriptionFiles, LocksAndMotorsOnTheRightJoints) {
   const std::string twice = replaced(kTiny, "joint = \"j_fr\"", "joint = \"j_fl\"");
   expectFailure(twice, "joint = \"j_fl\"\nomega_ref", "motors.m_fr.joint", "at most one lock or motor");
   expectFailure(replaced(kTiny, "T_lim = 24.0", "T_lim = 0.0"), "T_lim = 0.0", "motors.m_fr.T_lim", "must be > 0");
+  // The velocity motor's gain and limit (Eq. 4.4): positive and finite.
+  expectFailure(replaced(kTiny, "T_lim = 24.0", "T_lim = -5.0"), "T_lim = -5.0", "motors.m_fr.T_lim", "must be > 0");
+  expectFailure(replaced(kTiny, "k = 100.0", "k = 0.0"), "k = 0.0", "motors.m_fr.k", "must be > 0");
+  expectFailure(replaced(kTiny, "k = 100.0", "k = -100.0"), "k = -100.0", "motors.m_fr.k", "must be > 0");
+  expectFailure(replaced(kTiny, "k = 100.0", "k = nan"), "k = nan", "motors.m_fr.k", "finite");
+  expectFailure(replaced(kTiny, "k = 100.0", "k = \"stiff\""), "k = \"stiff\"", "motors.m_fr.k", "number");
+  expectFailure(replaced(kTiny, "k = 100.0\n", ""), "[[motors]]\nname = \"m_fr\"", "motors.m_fr.k", "missing");
   expectFailure(replaced(kTiny, "type = \"velocity\"", "type = \"servo\""), "\"servo\"", "motors.m_fr.type",
                 "not one of: lock, velocity");
 }

@@ -112,6 +112,10 @@ TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {
     std::string file_text, args, expect;
   };
   const std::string mass_line = "mass = 6.0                  # [kg] assumed: aluminium beam";
+  const std::string motor_lock =
+      "type = \"lock\"               # rheonomic lock, its multiplier the motor torque (L960)\n"
+      "joint = \"wheel_front_starboard\"\nomega = 0.4                 # [rad/s] thesis L976, L1236\n";
+  const std::string motor_velocity = "type = \"velocity\"\njoint = \"wheel_front_starboard\"\nomega_ref = 0.4\n";
   const std::vector<Case> cases = {
       {replaced(text, mass_line, mass_line + "\ncolour = 1"), "", ":" + std::to_string(lineOf(text, mass_line) + 1)},
       {replaced(text, "child = \"bogie_port\"", "child = \"no_such_body\""), "", "no_such_body"},
@@ -119,6 +123,11 @@ TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {text, "--terrain hill:3", "--terrain"},
       {text, "--ground mud", "--ground"},
       {text, "--soil no_such_soil", "--soil"},
+      // A velocity motor (Eq. 4.4) with a zero gain: file, line and field.
+      {replaced(text, motor_lock, motor_velocity + "k = 0.0"), "",
+       ":" + std::to_string(lineOf(text, motor_lock) + 2) + ": field 'motors.motor_front_starboard.k'"},
+      {replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0"), "",
+       ":" + std::to_string(lineOf(text, motor_lock) + 3) + ": field 'motors.motor_front_starboard.T_lim'"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     SCOPED_TRACE(cases[k].args + " case " + std::to_string(k));

@@ -56,7 +56,7 @@ std::string oneLine(std::string s) {
 /// Runs `program script` in `dir` with stdout and stderr on /dev/null, no
 /// shell in between (nothing in the paths is interpreted). Returns the exit
 /// status, or -1 when the process could not be started or did not exit.
-int runGnuplot(const std::string& program, const std::filesystem::path& dir, const std::string& script) {
+int runGnuplot(const std::string& program, const std::filesystem::path& dir, const std::vector<std::string>& scripts) {
   posix_spawn_file_actions_t actions;
   if (posix_spawn_file_actions_init(&actions) != 0) return -1;
   int rc = posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
@@ -64,9 +64,12 @@ int runGnuplot(const std::string& program, const std::filesystem::path& dir, con
   if (rc == 0) rc = posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
   if (rc == 0) {
-    std::string arg0 = program, arg1 = script;
-    char* argv[] = {arg0.data(), arg1.data(), nullptr};
-    rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+    std::vector<std::string> args{program};
+    args.insert(args.end(), scripts.begin(), scripts.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
   }
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return -1;
@@ -76,9 +79,8 @@ int runGnuplot(const std::string& program, const std::filesystem::path& dir, con
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-}  // namespace
-
-bool writePlot(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec, bool quiet) {
+// Writes <name>.dat and <name>.gp.
+void writePlotFiles(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec) {
   std::filesystem::create_directories(dir);
   std::ostringstream data;
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
@@ -111,16 +113,32 @@ bool writePlot(const std::filesystem::path& dir, const std::string& name, const 
      << plot.str() << "set terminal svg size 900,640 dynamic\nset output " << quoteGnuplot(name + ".svg") << '\n'
      << plot.str() << "unset output\n";
   writeFileAtomic(dir / (name + ".gp"), gp.str());
+}
 
+}  // namespace
+
+bool writePlot(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec, bool quiet) {
+  return writePlots(dir, {{name, spec}}, quiet);
+}
+
+bool writePlots(const std::filesystem::path& dir, const std::vector<std::pair<std::string, PlotSpec>>& plots,
+                bool quiet) {
+  std::vector<std::string> scripts;
+  for (const auto& [name, spec] : plots) {
+    writePlotFiles(dir, name, spec);
+    scripts.push_back(name + ".gp");
+  }
+  if (scripts.empty()) return true;
+  const std::string first = (dir / scripts.front()).string();
   const std::string gnuplot = gnuplotProgram();
   if (gnuplot.empty()) {
     if (!quiet)
-      std::cerr << "warning: gnuplot not found; wrote " << (dir / (name + ".gp")).string()
+      std::cerr << "warning: gnuplot not found; wrote " << first << (scripts.size() > 1 ? " (and others)" : "")
                 << " but no image (apt-get install gnuplot-nox)\n";
     return false;
   }
-  if (runGnuplot(gnuplot, dir, name + ".gp") != 0) {
-    if (!quiet) std::cerr << "warning: gnuplot failed on " << (dir / (name + ".gp")).string() << '\n';
+  if (runGnuplot(gnuplot, dir, scripts) != 0) {
+    if (!quiet) std::cerr << "warning: gnuplot failed on " << first << (scripts.size() > 1 ? " (or a later script)" : "") << '\n';
     return false;
   }
   return true;

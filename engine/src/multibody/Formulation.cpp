@@ -278,8 +278,14 @@ SolveReport ForwardDynamics::solveLead(const Terms& terms, Eigen::VectorXd& vdot
         break;
       }
       // Safeguard: a frozen L that no longer contracts the iteration is
-      // refactored at the current terms (once per solve).
-      if (!current && (change > opt_.contraction_limit * previous || i + 1 == opt_.max_iterations / 2)) {
+      // refactored at the current terms (once per solve). The contraction is
+      // judged from the third iteration on: the first change is the error of
+      // the warm start and the second the response to the first multiplier
+      // update, of the same size even with L factored at these very terms
+      // (measured on the RCP: 3.1e-7 then 2.4e-7, then 1.4e-10), so their
+      // ratio says nothing about a stale L (judging it refactored L at 95 %
+      // of the steps of a climbing rover, for nothing).
+      if (!current && ((i >= 2 && change > opt_.contraction_limit * previous) || i + 1 == opt_.max_iterations / 2)) {
         factorLeadMatrix(terms);
         ++rep.refactorizations;
         current = true;

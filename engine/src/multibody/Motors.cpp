@@ -37,6 +37,18 @@ RateProfile RateProfile::steps(double w0, std::vector<std::pair<double, double>>
   return p;
 }
 
+RateProfile RateProfile::piecewiseLinear(std::vector<std::pair<double, double>> points) {
+  if (points.empty()) throw std::invalid_argument("RateProfile::piecewiseLinear: needs at least one point");
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (!(points[k].first > points[k - 1].first))
+      throw std::invalid_argument("RateProfile::piecewiseLinear: times must increase");
+  RateProfile p;
+  p.kind_ = Kind::PiecewiseLinear;
+  p.w0_ = points.front().second;
+  p.switches_ = std::move(points);
+  return p;
+}
+
 double RateProfile::operator()(double t) const {
   switch (kind_) {
     case Kind::Constant: return w0_;
@@ -52,30 +64,42 @@ double RateProfile::operator()(double t) const {
       }
       return w;
     }
+    case Kind::PiecewiseLinear: {
+      if (t <= switches_.front().first) return switches_.front().second;
+      if (t >= switches_.back().first) return switches_.back().second;
+      std::size_t hi = 1;
+      while (switches_[hi].first <= t) ++hi;
+      const auto& [ta, wa] = switches_[hi - 1];
+      const auto& [tb, wb] = switches_[hi];
+      return wa + (wb - wa) * (t - ta) / (tb - ta);
+    }
   }
   return w0_;
 }
 
 VelocityMotor::VelocityMotor(std::string name, const RevoluteJoint& joint, double gain, double torque_limit,
-                             RateProfile reference)
+                             RateProfile reference, std::optional<double> lower_limit)
     : ForceElement(std::move(name)),
       bi_(joint.bodies()[0]),
       bj_(joint.bodies()[1]),
       u_i_B_(joint.axes().u_i_B),
       k_(gain),
       limit_(torque_limit),
+      lower_(lower_limit ? *lower_limit : -torque_limit),
       ref_(std::move(reference)) {
   if (!(gain > 0.0) || !std::isfinite(gain))
     throw std::invalid_argument("VelocityMotor '" + this->name() + "': gain must be finite and > 0");
   if (!(torque_limit > 0.0))
     throw std::invalid_argument("VelocityMotor '" + this->name() + "': torque limit must be > 0");
+  if (!(lower_ < limit_) || std::isnan(lower_))
+    throw std::invalid_argument("VelocityMotor '" + this->name() + "': lower torque limit must be < the limit");
 }
 
 double VelocityMotor::torque(double t, double omega_rel, bool* saturated) const {
   // Eq. (4.4) with the stabilizing sign (file comment): k (omega_ref - omega).
   const double raw = k_ * (ref_(t) - omega_rel);
-  const double T = std::clamp(raw, -limit_, limit_);
-  if (saturated) *saturated = std::abs(raw) > limit_;
+  const double T = std::clamp(raw, lower_, limit_);
+  if (saturated) *saturated = raw > limit_ || raw < lower_;
   return T;
 }
 
@@ -132,10 +156,10 @@ double VelocityMotor::channelValue(const ForceElementData* data, int k) const {
 }
 
 ForceIndex addVelocityMotor(MultibodySystem& system, std::string name, ConstraintIndex revolute, double gain,
-                            double torque_limit, RateProfile reference) {
+                            double torque_limit, RateProfile reference, std::optional<double> lower_limit) {
   const auto& joint = system.constraintAs<RevoluteJoint>(revolute);
-  return system.addForce(
-      std::make_unique<VelocityMotor>(std::move(name), joint, gain, torque_limit, std::move(reference)));
+  return system.addForce(std::make_unique<VelocityMotor>(std::move(name), joint, gain, torque_limit,
+                                                         std::move(reference), lower_limit));
 }
 
 }  // namespace rover::mbd

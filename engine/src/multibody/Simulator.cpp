@@ -119,6 +119,7 @@ void Simulator::resize() {
   fit(dx_, L.nv());
   fit(aprev_, L.nv());
   fit(acc_prev_, L.nv());
+  fit(lam_prev_, L.m);
   fit(nd_, L.nv());
   fit(ny_, L.nv());
   fit(nAd_, L.m);
@@ -269,6 +270,7 @@ void Simulator::step(State& s) {
   if (projects) project(s);
   last_accel_change_ = (acc1_ - acc_).lpNorm<Eigen::Infinity>();
   acc_prev_ = acc_;
+  lam_prev_ = lam_;
   have_prev_ = true;
   acc_.swap(acc1_);
   lam_.swap(lam1_);
@@ -281,6 +283,9 @@ void Simulator::predict(const State& s, double h, double beta, double gam) {
   if (iopt_.predictor == Predictor::Extrapolated && have_prev_) {
     // The rule evaluated with vdot_(k+1) ~ 2 vdot_k - vdot_(k-1).
     acc1_ = 2.0 * acc_ - acc_prev_;
+    // The multipliers' warm start extrapolated alike: the ALF's first
+    // iterations then start O(h^2) instead of O(h) from the step's lambda.
+    lam1_ = 2.0 * lam_ - lam_prev_;
     v1_ = s.v + h * ((1.0 - gam) * acc_ + gam * acc1_);
     dx_ = h * s.v + (h * h) * ((0.5 - beta) * acc_ + beta * acc1_);
   } else {
@@ -307,18 +312,24 @@ bool Simulator::correct(const State& s, double t1, double h, double beta, double
   double accel_change = last_accel_change_;
   for (; j < iopt_.max_iterations; ++j) {
     aprev_ = acc1_;
-    const bool factor_now = (refactor && j == 0) || iopt_.refactor_each_iteration;
+    // A due force-Jacobian refresh factors L at the same iterate, so that
+    // the iteration matrix, which must follow every new L, is refreshed once
+    // for both (not once per interval for each).
+    const bool jacobian_due = newton && newton_valid_ && j == 0 && steps_since_jacobian_ > iopt_.jacobian_interval;
+    const bool factor_now = (refactor && j == 0) || jacobian_due || iopt_.refactor_each_iteration;
     evaluateAndSolve(t1, q1_, v1_, factor_now, acc1_, lam1_, iopt_.inner_tolerance * accel_change);
     if (newton) {
-      if (!newton_valid_ || refresh_requested || (j == 0 && steps_since_jacobian_ > iopt_.jacobian_interval)) {
+      if (!newton_valid_ || refresh_requested || jacobian_due) {
         refreshNewton(t1, gam * h, beta * h * h, true);
         refreshed_at = j;
         refresh_requested = false;
       } else if (fd_.factorizations() != newton_fd_factorizations_) {
         // The formulation refreshed L (A or M moved, or its interval): the
         // penalty part of J must follow, or J^-1 L is far from the identity
-        // in the constrained directions. The force blocks are kept.
-        refreshNewton(t1, gam * h, beta * h * h, false);
+        // in the constrained directions. The force blocks are kept unless
+        // they are half an interval old: then they are refreshed too, which
+        // keeps L and J on one rhythm (one refresh per interval, not two).
+        refreshNewton(t1, gam * h, beta * h * h, 2 * steps_since_jacobian_ >= iopt_.jacobian_interval);
       }
       if (newton_ready_) newtonUpdate();
     }

@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rover {
@@ -45,5 +46,12 @@ std::string gnuplotProgram();
 /// Set quiet to suppress the missing-gnuplot warning.
 bool writePlot(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec,
                bool quiet = false);
+
+/// writePlot() for several plots in one folder with a single gnuplot process
+/// (`gnuplot a.gp b.gp`: one start-up, which costs about as much as drawing a
+/// plot). Each <name>.gp still runs on its own. Returns true when every image
+/// was produced.
+bool writePlots(const std::filesystem::path& dir, const std::vector<std::pair<std::string, PlotSpec>>& plots,
+                bool quiet = false);
 
 }  // namespace rover

@@ -1,7 +1,7 @@
 #pragma once
 /// \file Motors.hpp
 /// Torque-limited velocity motor on a revolute joint (Section 4.4, Eq. 4.4):
-///   T = clamp(k (omega_ref(t) - omega_rel), -T_lim, T_lim)
+///   T = clamp(k (omega_ref(t) - omega_rel), T_low, T_lim),  T_low = -T_lim by default
 /// with omega_rel = u . (omega_j - omega_i) the joint rate (u the joint axis,
 /// fixed in body i). +T u acts on body j and -T u on body i, an internal pair:
 /// the net torque on the mechanism is zero.
@@ -21,9 +21,15 @@
 /// pure velocity control (infinite gain, no limit); its multiplier is the
 /// motor torque. This element is the finite-gain, torque-limited motor.
 ///
+/// Lower bound. The engine's default is the symmetric limit -T_lim. The
+/// rover description format takes Eq. (4.4) as printed, an upper bound only
+/// (T = min(T_lim, k (omega_ref - omega)), THESIS_CH4 A10: the thesis reports
+/// negative wheel torques), i.e. T_low = -infinity.
+///
 /// Channels: <name>.torque_Nm, <name>.saturated (1 when |k e| > T_lim),
 /// <name>.rate_rad_per_s (omega_rel), <name>.reference_rad_per_s.
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -45,10 +51,13 @@ class RateProfile {
   /// w0 before the first switch; w_k from t_k on ((t_k, w_k) with
   /// increasing t_k).
   static RateProfile steps(double w0, std::vector<std::pair<double, double>> switches);
+  /// Linear between the points (t_k, w_k) (increasing t_k, at least one),
+  /// held at the first and last value outside them.
+  static RateProfile piecewiseLinear(std::vector<std::pair<double, double>> points);
   double operator()(double t) const;
 
  private:
-  enum class Kind { Constant, Ramp, Steps } kind_ = Kind::Constant;
+  enum class Kind { Constant, Ramp, Steps, PiecewiseLinear } kind_ = Kind::Constant;
   double w0_ = 0.0, w1_ = 0.0, t0_ = 0.0, t1_ = 0.0;
   std::vector<std::pair<double, double>> switches_;
 };
@@ -64,9 +73,10 @@ class VelocityMotor : public ForceElement {
   };
   /// On the revolute `joint` (its bodies, axis and sense: omega_rel > 0 turns
   /// j positively about u relative to i). gain k [N m s/rad] > 0,
-  /// torque_limit T_lim [N m] > 0 (infinity for none).
+  /// torque_limit T_lim [N m] > 0 (infinity for none), lower_limit T_low
+  /// < T_lim (default -T_lim; -infinity for none, see file comment).
   VelocityMotor(std::string name, const RevoluteJoint& joint, double gain, double torque_limit,
-                RateProfile reference);
+                RateProfile reference, std::optional<double> lower_limit = std::nullopt);
   std::unique_ptr<ForceElementData> makeData() const override { return std::make_unique<Data>(); }
   void apply(const ForceInput& in, ForceElementData* data, WrenchSink& out) const override;
   /// Exact Jacobian (ForceElement.hpp convention), for the Newton corrector:
@@ -82,6 +92,7 @@ class VelocityMotor : public ForceElement {
 
   double gain() const { return k_; }
   double torqueLimit() const { return limit_; }
+  double lowerTorqueLimit() const { return lower_; }
   const RateProfile& reference() const { return ref_; }
   void setReference(RateProfile reference) { ref_ = std::move(reference); }
   /// Torque of the law at time t for joint rate omega_rel (no state needed).
@@ -92,12 +103,13 @@ class VelocityMotor : public ForceElement {
  private:
   BodyIndex bi_, bj_;
   Vec3 u_i_B_;
-  double k_, limit_;
+  double k_, limit_, lower_;
   RateProfile ref_;
 };
 
 /// Adds a VelocityMotor on the revolute joint `revolute` of `system`.
 ForceIndex addVelocityMotor(MultibodySystem& system, std::string name, ConstraintIndex revolute, double gain,
-                            double torque_limit, RateProfile reference);
+                            double torque_limit, RateProfile reference,
+                            std::optional<double> lower_limit = std::nullopt);
 
 }  // namespace rover::mbd

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "rover/core/Error.hpp"
+#include "rover/multibody/Motors.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
 namespace rover::description {
@@ -83,6 +84,12 @@ void WheelNormalContact::evaluate(const mbd::ConstraintInput& in, mbd::Constrain
   out.gamma[0] = n_.dot(w.cross(rhodot));
 }
 
+double motorTorque(const RoverModel& m, const mbd::Simulator& sim, std::size_t motor) {
+  if (const auto& c = m.motor.at(motor)) return sim.lambda()[m.system->constraintRow(*c)];
+  const mbd::ForceIndex f = *m.motor_force.at(motor);
+  return sim.multibodyData().forceData<mbd::VelocityMotor::Data>(f).torque;
+}
+
 int RoverModel::equations() const {
   int m = 0;
   for (int c = 0; c < system->numConstraints(); ++c) m += system->constraint(ConstraintIndex(c)).size();
@@ -103,6 +110,28 @@ MotionProfile profileOf(double rate, const TimeShape& shape) {
   p.rate = [rate, shape](double t) { return rate * shape.value(t); };
   p.acceleration = [rate, shape](double t) { return rate * shape.rate(t); };
   return p;
+}
+
+// omega_ref * shape(t) as the engine's RateProfile (the same function of t).
+mbd::RateProfile rateProfileOf(double omega, const TimeShape& shape) {
+  switch (shape.kind) {
+    case TimeShape::Kind::Constant:
+      return mbd::RateProfile::constant(omega);
+    case TimeShape::Kind::Ramp:
+      return mbd::RateProfile::ramp(0.0, omega, shape.t0, shape.t1);
+    case TimeShape::Kind::Steps: {
+      std::vector<std::pair<double, double>> sw;
+      for (std::size_t k = 0; k < shape.times.size(); ++k) sw.emplace_back(shape.times[k], omega * shape.levels[k]);
+      return mbd::RateProfile::steps(0.0, std::move(sw));
+    }
+    case TimeShape::Kind::PiecewiseLinear: {
+      std::vector<std::pair<double, double>> pts;
+      for (std::size_t k = 0; k < shape.times.size(); ++k) pts.emplace_back(shape.times[k], omega * shape.levels[k]);
+      if (pts.empty()) return mbd::RateProfile::constant(0.0);
+      return mbd::RateProfile::piecewiseLinear(std::move(pts));
+    }
+  }
+  return mbd::RateProfile::constant(omega);
 }
 
 mbd::Mat3 parallelAxis(double m, const mbd::Vec3& d) {
@@ -205,14 +234,21 @@ RoverModel buildRoverModel(const RoverDescription& d, const BuildOptions& o) {
     const bool hold = o.at_rest && isSteeringJoint(d.joints[static_cast<std::size_t>(l.joint)]);
     out.lock.push_back(lockOn(l.joint, l.name, hold ? 0.0 : l.rate, l.shape, l.line, "joint"));
   }
-  bool noted_velocity = false;
   for (const Motor& m : d.motors) {
-    if (m.kind == Motor::Kind::Velocity && !noted_velocity) {
-      out.notes.push_back("velocity motors (Eq. 4.4) are mapped to rheonomic locks at omega_ref: the VelocityMotor "
-                          "element is not in the engine yet");
-      noted_velocity = true;
+    if (m.kind == Motor::Kind::Lock) {
+      out.motor.emplace_back(lockOn(m.joint, m.name, o.at_rest ? 0.0 : m.omega, m.shape, m.line, "joint"));
+      out.motor_force.emplace_back();
+    } else {
+      // Eq. (4.4) as the format reads it: an upper bound only (THESIS_CH4 A10).
+      // The joint is built with the child as body i and the axis reversed,
+      // so VelocityMotor's rate is the child's about the file's axis and its
+      // +T u on body j (the parent) is +T about that axis on the child.
+      const mbd::RateProfile ref = o.at_rest ? mbd::RateProfile::constant(0.0) : rateProfileOf(m.omega, m.shape);
+      out.motor.emplace_back();
+      out.motor_force.emplace_back(mbd::addVelocityMotor(sys, m.name, *out.joint[static_cast<std::size_t>(m.joint)],
+                                                         m.k, m.T_lim, ref,
+                                                         -std::numeric_limits<double>::infinity()));
     }
-    out.motor.push_back(lockOn(m.joint, m.name, o.at_rest ? 0.0 : m.omega, m.shape, m.line, "joint"));
   }
 
   // ---- differentials

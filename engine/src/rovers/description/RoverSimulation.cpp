@@ -167,7 +167,7 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
         }
       }
       if (motor_of_wheel[k] >= 0)
-        w.motor_torque = sim.lambda()[sys.constraintRow(m.motor[static_cast<std::size_t>(motor_of_wheel[k])])];
+        w.motor_torque = motorTorque(m, sim, static_cast<std::size_t>(motor_of_wheel[k]));
       // Spin that rolls the wheel along the travel (t = u x y, as WheelSoilForce).
       const mbd::Vec3 t = kin.toWorld(m.wheel_axis_B[k]).cross(mbd::Vec3::UnitY());
       omega_r += omega * (t.dot(m.travel_W) >= 0 ? 1.0 : -1.0) * d.wheels[k].radius / static_cast<double>(nw);

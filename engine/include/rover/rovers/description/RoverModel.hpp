@@ -19,9 +19,12 @@
 ///   lock/motor  RevoluteLock, rate = rate * shape(t): holonomic (angle =
 ///               rate t) for a constant shape, velocity level otherwise; a
 ///               lock on a prismatic joint is not yet in the engine
-///               (InputError); a `velocity` motor (Eq. 4.4) maps to the lock
-///               at omega_ref until the VelocityMotor element is merged (one
-///               note in RoverModel::notes);
+///               (InputError); a `velocity` motor is the force element
+///               mbd::VelocityMotor on its joint, Eq. (4.4) as the format
+///               reads it: T = min(T_lim, k (omega_ref shape(t) - omega)),
+///               no lower bound (THESIS_CH4 A10), omega the child's rate
+///               relative to the parent about the file's axis, +T on the
+///               child about that axis (0 equations);
 ///   differential  mbd Differential about its axis;
 ///   wheel       soft: one WheelSoilForce wheel each (ruts by position along
 ///               the direction of travel); rigid: WheelGroundContact with
@@ -52,6 +55,7 @@
 
 #include "rover/multibody/Forces.hpp"
 #include "rover/multibody/MultibodySystem.hpp"
+#include "rover/multibody/Simulator.hpp"
 #include "rover/rovers/description/RoverDescription.hpp"
 #include "rover/terrain/Terrain.hpp"
 #include "rover/terramechanics/Soil.hpp"
@@ -136,7 +140,11 @@ struct RoverModel {
   std::vector<mbd::BodyIndex> body;               ///< per description body
   std::vector<std::optional<mbd::ConstraintIndex>> joint;  ///< per description joint (none for free)
   std::vector<mbd::ConstraintIndex> lock;         ///< per description lock
-  std::vector<mbd::ConstraintIndex> motor;        ///< per description motor (a lock)
+  /// Per description motor: the RevoluteLock of a `lock` motor, none for a
+  /// `velocity` motor (then motor_force).
+  std::vector<std::optional<mbd::ConstraintIndex>> motor;
+  /// Per description motor: the mbd::VelocityMotor of a `velocity` motor.
+  std::vector<std::optional<mbd::ForceIndex>> motor_force;
   std::vector<mbd::ConstraintIndex> contact;      ///< per wheel, rigid ground
   std::optional<mbd::ForceIndex> soil;            ///< the wheel-soil element, soft ground
   std::optional<mbd::ConstraintIndex> drive;      ///< the prescribed body velocity, if any
@@ -155,5 +163,10 @@ struct RoverModel {
 /// Builds the model; InputError (file, line, field) for what the engine
 /// cannot represent.
 RoverModel buildRoverModel(const RoverDescription& desc, const BuildOptions& options);
+
+/// Torque of description motor `motor` at the simulator's last evaluation
+/// [N m], on the child about the joint's file axis: the multiplier of a lock
+/// motor's RevoluteLock, the law's value of a velocity motor.
+double motorTorque(const RoverModel& model, const mbd::Simulator& sim, std::size_t motor);
 
 }  // namespace rover::description
