@@ -332,8 +332,23 @@ int ForwardDynamics::project(double t, Eigen::VectorXd& q, Eigen::VectorXd& v) {
   // factorization of L from earlier in the step, provided it is not too stale
   // (a penalty step -L^-1 A^T alpha phi with a stale L would move the free
   // coordinates by ~ staleness x penalty x phi): L is refreshed here when A or
-  // M moved by more than refactor_threshold, and when an iteration diverges.
-  if (staleness(pterms_) > opt_.refactor_threshold) factorLeadMatrix(pterms_);
+  // M moved by more than refactor_threshold, when that displacement,
+  // staleness x penalty x violation, would exceed the projection tolerance
+  // (it is not seen by the stopping rule on phi and accumulates over the
+  // steps: with L refreshed only every refactor_interval steps, the Bricard
+  // order test lost its second order at 0.25 ms without this), and when an
+  // iteration diverges.
+  {
+    const double stale = staleness(pterms_);
+    double violation = L.m ? pterms_.phi.lpNorm<Eigen::Infinity>() : 0.0;
+    if (L.m && opt_.project_velocities) {
+      multiplyA(L, pterms_, v, w_);
+      w_ += pterms_.b;
+      violation = std::max(violation, w_.lpNorm<Eigen::Infinity>());
+    }
+    if (stale > opt_.refactor_threshold || stale * penaltyValue() * violation > opt_.projection_tolerance)
+      factorLeadMatrix(pterms_);
+  }
   if (opt_.project_positions) {
     // Eq. (B.29)/(B.31): min 1/2 d^T M d  s.t.  phi(q* (+) d) = 0, Gauss-Newton steps.
     q_start_ = q;

@@ -119,7 +119,6 @@ void Simulator::resize() {
   fit(dx_, L.nv());
   fit(aprev_, L.nv());
   fit(acc_prev_, L.nv());
-  fit(lam_prev_, L.m);
   fit(nd_, L.nv());
   fit(ny_, L.nv());
   fit(nAd_, L.m);
@@ -270,7 +269,6 @@ void Simulator::step(State& s) {
   if (projects) project(s);
   last_accel_change_ = (acc1_ - acc_).lpNorm<Eigen::Infinity>();
   acc_prev_ = acc_;
-  lam_prev_ = lam_;
   have_prev_ = true;
   acc_.swap(acc1_);
   lam_.swap(lam1_);
@@ -283,9 +281,11 @@ void Simulator::predict(const State& s, double h, double beta, double gam) {
   if (iopt_.predictor == Predictor::Extrapolated && have_prev_) {
     // The rule evaluated with vdot_(k+1) ~ 2 vdot_k - vdot_(k-1).
     acc1_ = 2.0 * acc_ - acc_prev_;
-    // The multipliers' warm start extrapolated alike: the ALF's first
-    // iterations then start O(h^2) instead of O(h) from the step's lambda.
-    lam1_ = 2.0 * lam_ - lam_prev_;
+    // The multipliers are not extrapolated alike: with redundant
+    // constraints their component in the null space of A^T is not
+    // corrected by the ALF, and 2 lambda_k - lambda_(k-1) lets it grow
+    // without bound (tried: the Bricard mechanism's ALF then stops
+    // converging after ~1 s).
     v1_ = s.v + h * ((1.0 - gam) * acc_ + gam * acc1_);
     dx_ = h * s.v + (h * h) * ((0.5 - beta) * acc_ + beta * acc1_);
   } else {

@@ -218,7 +218,6 @@ class Simulator {
   Terms terms_;
   Eigen::VectorXd acc_, lam_;      // at the current state
   Eigen::VectorXd acc_prev_;       // vdot_(k-1), for the extrapolated predictor
-  Eigen::VectorXd lam_prev_;       // lambda_(k-1), likewise
   bool have_prev_ = false;
   Eigen::VectorXd acc1_, lam1_;    // corrector iterates
   Eigen::VectorXd q1_, v1_, qn_, vn_, dx_, aprev_;
