@@ -32,6 +32,8 @@ set(ROVER_UNITY_SKIP
   rovers/DescriptionParametersTest.cpp
   rovers/RoverBuilderTest.cpp
   rovers/PlanarRoverFileTest.cpp
+  rovers/QuasiStaticRoverTest.cpp
+  rovers/VelocityMotorBuilderTest.cpp
   rovers/RcpStaticsTest.cpp
   rovers/RoverSimTest.cpp
   studies/RunLockTest.cpp

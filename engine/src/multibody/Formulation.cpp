@@ -278,8 +278,14 @@ SolveReport ForwardDynamics::solveLead(const Terms& terms, Eigen::VectorXd& vdot
         break;
       }
       // Safeguard: a frozen L that no longer contracts the iteration is
-      // refactored at the current terms (once per solve).
-      if (!current && (change > opt_.contraction_limit * previous || i + 1 == opt_.max_iterations / 2)) {
+      // refactored at the current terms (once per solve). The contraction is
+      // judged from the third iteration on: the first change is the error of
+      // the warm start and the second the response to the first multiplier
+      // update, of the same size even with L factored at these very terms
+      // (measured on the RCP: 3.1e-7 then 2.4e-7, then 1.4e-10), so their
+      // ratio says nothing about a stale L (judging it refactored L at 95 %
+      // of the steps of a climbing rover, for nothing).
+      if (!current && ((i >= 2 && change > opt_.contraction_limit * previous) || i + 1 == opt_.max_iterations / 2)) {
         factorLeadMatrix(terms);
         ++rep.refactorizations;
         current = true;
@@ -326,8 +332,23 @@ int ForwardDynamics::project(double t, Eigen::VectorXd& q, Eigen::VectorXd& v) {
   // factorization of L from earlier in the step, provided it is not too stale
   // (a penalty step -L^-1 A^T alpha phi with a stale L would move the free
   // coordinates by ~ staleness x penalty x phi): L is refreshed here when A or
-  // M moved by more than refactor_threshold, and when an iteration diverges.
-  if (staleness(pterms_) > opt_.refactor_threshold) factorLeadMatrix(pterms_);
+  // M moved by more than refactor_threshold, when that displacement,
+  // staleness x penalty x violation, would exceed the projection tolerance
+  // (it is not seen by the stopping rule on phi and accumulates over the
+  // steps: with L refreshed only every refactor_interval steps, the Bricard
+  // order test lost its second order at 0.25 ms without this), and when an
+  // iteration diverges.
+  {
+    const double stale = staleness(pterms_);
+    double violation = L.m ? pterms_.phi.lpNorm<Eigen::Infinity>() : 0.0;
+    if (L.m && opt_.project_velocities) {
+      multiplyA(L, pterms_, v, w_);
+      w_ += pterms_.b;
+      violation = std::max(violation, w_.lpNorm<Eigen::Infinity>());
+    }
+    if (stale > opt_.refactor_threshold || stale * penaltyValue() * violation > opt_.projection_tolerance)
+      factorLeadMatrix(pterms_);
+  }
   if (opt_.project_positions) {
     // Eq. (B.29)/(B.31): min 1/2 d^T M d  s.t.  phi(q* (+) d) = 0, Gauss-Newton steps.
     q_start_ = q;
