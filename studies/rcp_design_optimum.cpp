@@ -1,0 +1,472 @@
+// rcp_design_optimum: the design of a described rover (default the RCP) that
+// optimizes one steady-state performance measure of the quasi-static 3-D
+// model (solveQuasiStatic), over a few of the description's named design
+// parameters (issue 16, items 3-5, first slice).
+//
+// Global phase: a seeded Latin hypercube over the design box; its points are
+// this study's sweep points, so results.csv holds every screening evaluation
+// (design, objective, constraint values, status; a design without a steady
+// state, e.g. a wheel lifting off, is a failed point with the reason).
+// Local phase (in report(), after the sweep): NLopt BOBYQA from the best of
+// the screening points and the default design, still on the quasi-static
+// model, with the constraints as a penalty (BoundedSearch.hpp). Outputs:
+// history.csv (local evaluations), best.json, best.set (the best design as
+// `--set name=value` lines for rover_sim / rover_describe), a convergence
+// plot and design-vs-objective scatter plots.
+//
+// Objectives (documented choices where the thesis is silent):
+//   min_nfd    NFD (Eq. 4.2, the sample form the thesis's numbers match,
+//              THESIS_CH4 A1) on the slope, wheels at the description's
+//              motor rates (RCP: 0.4 rad/s, L976)
+//   max_slope  steepest slope with rover slip < 0.9 (maxClimbableSlopeQuasiStatic)
+//   max_dbp    drawbar pull on the slope at a prescribed 60 % slip: body
+//              velocity 0.4 x the mean rim speed omega r of the motors
+//   min_slip   rover slip on the slope
+//   min_energy refused (InputError): the steady-state power of the wheel
+//              motors per metre needs the motor model, not in this slice.
+// Constraints: every normal force > 0 (solveQuasiStatic fails on lift-off:
+// min_normal_N is the margin), every velocity motor's torque <= T_lim
+// (motor_torque_margin_Nm; only when the description has velocity motors).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rover/core/AtomicFile.hpp"
+#include "rover/core/Error.hpp"
+#include "rover/optimize/design/BoundedSearch.hpp"
+#include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RoverDescriptionFile.hpp"
+#include "rover/rovers/quasistatic/ClimbableSlope.hpp"
+#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
+#include "rover/studies/Study.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
+
+using namespace rover;
+namespace qs = rover::quasistatic;
+
+namespace {
+
+// Objective name -> the key of its value in best.json and results.csv, and
+// whether it is maximized.
+struct ObjectiveSpec {
+  const char* key;
+  bool maximize;
+  const char* label;
+};
+const std::map<std::string, ObjectiveSpec> kObjectives = {
+    {"min_nfd", {"nfd_sample_N", false, "NFD (sample) [N]"}},
+    {"max_slope", {"max_slope_deg", true, "Max. climbable slope [deg]"}},
+    {"max_dbp", {"drawbar_pull_N", true, "Drawbar pull at 60 % slip [N]"}},
+    {"min_slip", {"slip", false, "Rover slip [-]"}},
+};
+
+// The design problem, built from the parameters (plan() and report()).
+struct Problem {
+  description::RoverDescription base;
+  std::filesystem::path rover_file, soil_file;
+  std::string objective;
+  ObjectiveSpec spec{};
+  std::vector<std::string> names;
+  std::vector<double> lo, hi, defaults;
+  qs::QuasiStaticScenario scenario;
+  bool has_torque_limit = false;
+};
+
+Problem load(const study::Parameters& p) {
+  Problem pr;
+  pr.objective = p.text("objective");
+  if (pr.objective == "min_energy")
+    throw InputError("parameter 'objective': min_energy is not implemented in this slice (the steady-state energy "
+                     "per metre needs the motor power model); use min_nfd, max_slope, max_dbp or min_slip");
+  const auto it = kObjectives.find(pr.objective);
+  if (it == kObjectives.end())
+    throw InputError("parameter 'objective': '" + pr.objective + "' is not one of min_nfd, max_slope, max_dbp, min_slip");
+  pr.spec = it->second;
+  pr.rover_file = study::dataFile("rovers", p.text("rover"), ".toml");
+  pr.base = description::readRoverDescription(pr.rover_file);
+  pr.soil_file = study::dataFile("soils", p.text("soil"), ".toml");
+  for (const std::string& v : p.texts("variables")) {
+    // "name" or "name:min:max" (bounds inside the parameter's own range).
+    std::string name = v;
+    double lo = NAN, hi = NAN;
+    if (const auto c = v.find(':'); c != std::string::npos) {
+      name = v.substr(0, c);
+      const std::string rest = v.substr(c + 1);
+      const auto c2 = rest.find(':');
+      char* end = nullptr;
+      if (c2 == std::string::npos) throw InputError("parameter 'variables': '" + v + "' is not name or name:min:max");
+      lo = std::strtod(rest.substr(0, c2).c_str(), &end);
+      if (*end) throw InputError("parameter 'variables': bad min in '" + v + "'");
+      hi = std::strtod(rest.substr(c2 + 1).c_str(), &end);
+      if (*end) throw InputError("parameter 'variables': bad max in '" + v + "'");
+    }
+    const int k = pr.base.parameter(name);
+    if (k < 0) {
+      std::string known;
+      for (const auto& d : pr.base.parameters) known += (known.empty() ? "" : ", ") + d.name;
+      throw InputError("parameter 'variables': the rover has no design parameter '" + name + "'; known: " + known);
+    }
+    if (std::find(pr.names.begin(), pr.names.end(), name) != pr.names.end())
+      throw InputError("parameter 'variables': '" + name + "' given twice");
+    const description::DesignParameter& d = pr.base.parameters[static_cast<std::size_t>(k)];
+    if (std::isnan(lo)) {
+      lo = d.min;
+      hi = d.max;
+    }
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi && lo >= d.min && hi <= d.max))
+      throw InputError("parameter 'variables': bounds of '" + name + "' must satisfy " + std::to_string(d.min) +
+                       " <= min < max <= " + std::to_string(d.max));
+    pr.names.push_back(name);
+    pr.lo.push_back(lo);
+    pr.hi.push_back(hi);
+    pr.defaults.push_back(std::clamp(d.default_value, lo, hi));
+  }
+  pr.scenario.slope_deg = p.number("slope_deg");
+  pr.scenario.gravity = pr.base.scenario.gravity;
+  pr.scenario.soil = terra::loadSoil(pr.soil_file);
+  for (const auto& m : pr.base.motors)
+    if (m.kind == description::Motor::Kind::Velocity) pr.has_torque_limit = true;
+  return pr;
+}
+
+// One evaluation of a design: the objective and the constraint values.
+struct Evaluation {
+  double objective = 0.0;       // natural units, sign as named (max_* larger is better)
+  double min_normal_N = 0.0;    // lift-off margin
+  double torque_margin_Nm = std::numeric_limits<double>::infinity();  // min over velocity motors of T_lim - T
+  double nfd_sample_N = 0.0, rover_slip = 0.0, slope_deg = 0.0;
+  int solves = 0;
+  bool feasible() const { return min_normal_N > 0.0 && torque_margin_Nm >= 0.0; }
+};
+
+// Mean rim speed omega r of the wheels' motors at the end of their time
+// shapes (the 100 % no-slip speed of rover_sim's slip definition).
+double rimSpeed(const description::RoverDescription& d) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& w : d.wheels)
+    for (const auto& m : d.motors)
+      if (m.joint == w.joint) {
+        sum += std::abs(m.omega * m.shape.value(1e30)) * w.radius;
+        ++n;
+      }
+  if (n == 0) throw InputError("objective max_dbp: the rover has no wheel motor (no rim speed to slip against)");
+  return sum / n;
+}
+
+Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
+  description::Assignments a;
+  for (std::size_t k = 0; k < x.size(); ++k) a.emplace_back(pr.names[k], x[k]);
+  const description::RoverDescription d = description::applyDesignParameters(pr.base, a);
+  Evaluation e;
+  qs::QuasiStaticResult r;
+  qs::QuasiStaticScenario s = pr.scenario;
+  if (pr.objective == "max_slope") {
+    const qs::ClimbableSlope c = qs::maxClimbableSlopeQuasiStatic(d, s);
+    r = c.state;
+    e.objective = c.slope_deg;
+    e.slope_deg = c.slope_deg;
+    e.solves = c.solves;
+  } else {
+    if (pr.objective == "max_dbp") s.body_velocity = 0.4 * rimSpeed(d);  // 60 % slip
+    r = qs::solveQuasiStatic(d, s);
+    e.slope_deg = s.slope_deg;
+    e.solves = 1;
+    e.objective = pr.objective == "min_nfd" ? r.nfd_sample_N : pr.objective == "max_dbp" ? r.drawbar_pull_N : r.rover_slip;
+  }
+  e.nfd_sample_N = r.nfd_sample_N;
+  e.rover_slip = r.rover_slip;
+  e.min_normal_N = std::numeric_limits<double>::infinity();
+  for (const auto& w : r.wheels) e.min_normal_N = std::min(e.min_normal_N, w.normal_N);
+  for (const auto& m : d.motors) {
+    if (m.kind != description::Motor::Kind::Velocity) continue;
+    for (std::size_t k = 0; k < d.wheels.size(); ++k)
+      if (d.wheels[k].joint == m.joint)
+        e.torque_margin_Nm = std::min(e.torque_margin_Nm, m.T_lim - r.wheels[k].motor_torque_Nm);
+  }
+  return e;
+}
+
+// The value BOBYQA minimizes: the objective with the sign of a minimization.
+double minimized(const Problem& pr, double objective) { return pr.spec.maximize ? -objective : objective; }
+
+// A design without a steady state or violating a constraint: worse than any
+// feasible design (objectives are O(1)-O(1e3)), larger the more it violates.
+double penalty(double violation) { return 1e6 + violation; }
+
+std::string numberText(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+struct RcpDesignOptimum : study::Study {
+  study::StudyInfo info() const override {
+    return {"rcp_design_optimum",
+            "Design of a described rover optimizing a quasi-static steady-state objective (Latin hypercube + NLopt "
+            "BOBYQA over named design parameters)",
+            "Sections 4.10-4.11 (design for slopes; CoM forward + 60 N m bogie torque, 14.5 deg)"};
+  }
+
+  void declare(study::Parameters& p) const override {
+    p.addText("objective", "max_slope", "-",
+              "min_nfd | max_slope | max_dbp | min_slip (min_energy: not implemented, refused)");
+    p.addText("rover", "rcp", "-", "rover description (name in data/rovers/ or path)");
+    p.addText("soil", "A", "-", "soil (name in data/soils/ or path)");
+    p.addNumber("slope_deg", 10.0, "deg", "slope of min_nfd, max_dbp, min_slip (max_slope ignores it)")
+        .atLeast(0)
+        .atMost(45);
+    p.addTexts("variables", {"payload_x_m", "bogie_torque_Nm"}, "-",
+               "design parameters of the description, each 'name' (its own min/max) or 'name:min:max'");
+    p.addInteger("screen_points", 64, "-", "Latin hypercube size of the global phase").atLeast(1).atMost(100000);
+    p.addInteger("local_evals", 60, "-", "evaluation budget of the local phase (BOBYQA)").atLeast(1).atMost(100000);
+    p.addNumber("local_xtol", 1e-3, "-", "local stop: step below this fraction of each variable's range")
+        .above(0)
+        .atMost(0.5);
+  }
+
+  study::Plan plan(const study::Parameters& p) const override {
+    const Problem pr = load(p);
+    study::Plan plan;
+    plan.inputs = {pr.rover_file, pr.soil_file};
+    std::vector<opt::Interval> box;
+    for (std::size_t k = 0; k < pr.names.size(); ++k) box.push_back({pr.names[k], pr.lo[k], pr.hi[k]});
+    plan.sweep = opt::Sweep::latinHypercube(box, static_cast<std::size_t>(p.integer("screen_points")),
+                                            static_cast<std::uint64_t>(p.integer("seed")));
+    plan.outputs = {pr.spec.key,  "objective_minimized", "feasible", "steady_state", "min_normal_N",
+                    "nfd_sample_N", "rover_slip",   "slope_deg",          "solves"};
+    if (pr.has_torque_limit) plan.outputs.push_back("motor_torque_margin_Nm");
+    plan.evaluate = [pr](const opt::Point& x) -> opt::Outputs {
+      std::vector<double> v;
+      for (const auto& n : pr.names) v.push_back(x.number(n));
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      // A design without a steady state is an infeasible design, not a failed
+      // point (the run's exit status 1 is for failures of the machinery): its
+      // row says steady_state = 0, the objective and constraint values nan.
+      try {
+        const Evaluation e = evaluate(pr, v);
+        opt::Outputs out = {{pr.spec.key, e.objective},
+                            {"objective_minimized", e.feasible() ? minimized(pr, e.objective) : penalty(0.0)},
+                            {"feasible", e.feasible() ? 1.0 : 0.0},
+                            {"steady_state", 1.0},
+                            {"min_normal_N", e.min_normal_N},
+                            {"nfd_sample_N", e.nfd_sample_N},
+                            {"rover_slip", e.rover_slip},
+                            {"slope_deg", e.slope_deg},
+                            {"solves", static_cast<double>(e.solves)}};
+        if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", e.torque_margin_Nm);
+        return out;
+      } catch (const ComputationError&) {
+        opt::Outputs out = {{pr.spec.key, nan},   {"objective_minimized", penalty(0.0)},
+                            {"feasible", 0.0},    {"steady_state", 0.0},
+                            {"min_normal_N", nan}, {"nfd_sample_N", nan},
+                            {"rover_slip", nan},  {"slope_deg", nan},
+                            {"solves", nan}};
+        if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", nan);
+        return out;
+      }
+    };
+    return plan;
+  }
+
+  void report(study::Report& r) const override;
+};
+
+void RcpDesignOptimum::report(study::Report& r) const {
+  const Problem pr = load(r.params());
+  const CsvTable& t = r.results();
+  const std::size_t status = t.column("status"), fc = t.column("objective_minimized"), oc = t.column(pr.spec.key),
+                    tc = t.column("eval_time_s"), feas = t.column("feasible");
+  auto feasibleRow = [&](const CsvRow& row) { return row.fields[status] == "ok" && t.number(row, feas) > 0.5; };
+  std::vector<std::size_t> vc;
+  for (const auto& n : pr.names) vc.push_back(t.column(n));
+
+  // Best screening point (feasible, ok).
+  std::vector<double> best_screen;
+  double best_screen_f = std::numeric_limits<double>::infinity(), screen_time = 0.0;
+  int screen_ok = 0, screen_feasible = 0;
+  for (const CsvRow& row : t.rows()) {
+    if (!row.fields[tc].empty()) screen_time += t.number(row, tc);
+    if (row.fields[status] != "ok") continue;
+    ++screen_ok;
+    if (!feasibleRow(row)) continue;
+    ++screen_feasible;
+    const double f = t.number(row, fc);
+    if (f < best_screen_f) {
+      best_screen_f = f;
+      best_screen.clear();
+      for (std::size_t c : vc) best_screen.push_back(t.number(row, c));
+    }
+  }
+
+  // The default design, evaluated here (it is not a screening point).
+  auto objectiveOf = [&](const std::vector<double>& x, Evaluation& e, std::string& error) -> double {
+    try {
+      e = evaluate(pr, x);
+      if (e.feasible()) return minimized(pr, e.objective);
+      return penalty(std::max(0.0, -e.min_normal_N) + std::max(0.0, -e.torque_margin_Nm));
+    } catch (const ComputationError& ex) {
+      error = ex.what();
+      return penalty(0.0);
+    }
+  };
+  Evaluation default_eval;
+  std::string default_error;
+  const double default_f = objectiveOf(pr.defaults, default_eval, default_error);
+
+  std::vector<double> start = best_screen;
+  double start_f = best_screen_f;
+  std::string start_from = "screening";
+  if (start.empty() || default_f < best_screen_f) {
+    start = pr.defaults;
+    start_f = default_f;
+    start_from = "default";
+  }
+  if (start_f >= penalty(0.0))
+    throw ComputationError("rcp_design_optimum: no feasible design among the " + std::to_string(t.rows().size()) +
+                           " screening points and the default design");
+
+  // Local phase, every evaluation recorded.
+  std::ostringstream hist;
+  hist << "evaluation";
+  for (const auto& n : pr.names) hist << ',' << n;
+  hist << ',' << pr.spec.key << ",objective_minimized,min_normal_N,nfd_sample_N,rover_slip,feasible,model,time_s,error\n";
+  int evals = 0;
+  std::vector<double> conv_x, conv_best, conv_f;
+  std::vector<std::vector<double>> local_x;
+  std::vector<double> local_obj;
+  double running = start_f;
+  const auto local_start = std::chrono::steady_clock::now();
+  auto f = [&](const std::vector<double>& x) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Evaluation e;
+    std::string error;
+    const double v = objectiveOf(x, e, error);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++evals;
+    hist << evals;
+    for (double xi : x) hist << ',' << numberText(xi);
+    const bool ok = error.empty();
+    for (char& c : error)
+      if (c == ',' || c == '\n' || c == '"') c = ';';
+    hist << ',' << (ok ? numberText(e.objective) : "") << ',' << numberText(v) << ','
+         << (ok ? numberText(e.min_normal_N) : "") << ',' << (ok ? numberText(e.nfd_sample_N) : "") << ','
+         << (ok ? numberText(e.rover_slip) : "") << ',' << (ok && e.feasible() ? 1 : 0) << ",quasi_static,"
+         << numberText(dt) << ',' << error << '\n';
+    running = std::min(running, v);
+    conv_x.push_back(evals);
+    conv_best.push_back(running);
+    conv_f.push_back(v);
+    if (ok && e.feasible()) {
+      local_x.push_back(x);
+      local_obj.push_back(e.objective);
+    }
+    return v;
+  };
+  opt::LocalSearchOptions lo;
+  lo.max_evaluations = static_cast<int>(r.params().integer("local_evals"));
+  lo.x_rel_tolerance = r.params().number("local_xtol");
+  const opt::LocalSearchResult best = opt::localBoundedSearch(f, start, pr.lo, pr.hi, lo);
+  const double local_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - local_start).count();
+  std::vector<double> best_x = best.x;
+  double best_f = best.f;
+  if (start_f <= best_f) {  // never worse than the start (BOBYQA's evaluations include x0)
+    best_x = start;
+    best_f = start_f;
+  }
+  Evaluation be;
+  std::string be_error;
+  objectiveOf(best_x, be, be_error);
+  writeFileAtomic(r.dir() / "history.csv", hist.str());
+
+  // best.json and best.set.
+  nlohmann::ordered_json j;
+  j["objective"] = pr.objective;
+  j[pr.spec.key] = be.objective;
+  j["rover"] = pr.base.name;
+  j["rover_file"] = pr.rover_file.string();
+  j["soil_file"] = pr.soil_file.string();
+  j["slope_deg"] = pr.objective == "max_slope" ? nlohmann::json(nullptr) : nlohmann::json(pr.scenario.slope_deg);
+  j["model"] = "quasi_static";
+  nlohmann::ordered_json design = nlohmann::ordered_json::object(), def = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < pr.names.size(); ++k) {
+    design[pr.names[k]] = best_x[k];
+    def[pr.names[k]] = pr.defaults[k];
+  }
+  j["design"] = design;
+  j["constraints"] = {{"min_normal_N", be.min_normal_N},
+                      {"motor_torque_margin_Nm", pr.has_torque_limit ? nlohmann::json(be.torque_margin_Nm)
+                                                                      : nlohmann::json(nullptr)}};
+  j["default_design"] = def;
+  j["default_" + std::string(pr.spec.key)] =
+      default_error.empty() ? nlohmann::json(default_eval.objective) : nlohmann::json(nullptr);
+  j["best_screening_" + std::string(pr.spec.key)] =
+      best_screen.empty() ? nlohmann::json(nullptr)
+                          : nlohmann::json(pr.spec.maximize ? -best_screen_f : best_screen_f);
+  j["local_start"] = start_from;
+  j["screening"] = {{"points", t.rows().size()}, {"ok", screen_ok}, {"feasible", screen_feasible},
+                    {"evaluation_time_s", screen_time}};
+  j["local"] = {{"evaluations", evals}, {"stop", best.stop}, {"time_s", local_time},
+                {"evaluations_per_s", local_time > 0 ? evals / local_time : 0.0}};
+  writeFileAtomic(r.dir() / "best.json", j.dump(2) + "\n");
+  std::string set;
+  for (std::size_t k = 0; k < pr.names.size(); ++k) set += "--set " + pr.names[k] + "=" + numberText(best_x[k]) + "\n";
+  writeFileAtomic(r.dir() / "best.set", set);
+
+  // Convergence plot.
+  {
+    PlotSpec s;
+    s.title = "Local phase (BOBYQA, quasi-static model): " + pr.objective;
+    s.xlabel = "Evaluation";
+    s.ylabel = std::string(pr.spec.label) + (pr.spec.maximize ? " (negated, minimized)" : "");
+    PlotSeries run{"best so far", conv_x, conv_best, "lines"};
+    PlotSeries each{"evaluation (feasible)", {}, {}, "points"};
+    for (std::size_t k = 0; k < conv_f.size(); ++k)
+      if (conv_f[k] < penalty(0.0)) {
+        each.x.push_back(conv_x[k]);
+        each.y.push_back(conv_f[k]);
+      }
+    s.series = {run, each};
+    s.legend_position = "top right";
+    r.plot("convergence", s);
+  }
+  // Design vs objective, one scatter per variable.
+  for (std::size_t k = 0; k < pr.names.size(); ++k) {
+    PlotSpec s;
+    s.title = pr.objective + " vs " + pr.names[k];
+    s.xlabel = pr.names[k];
+    s.ylabel = pr.spec.label;
+    PlotSeries sc{"screening (feasible)", {}, {}, "points"}, loc{"local phase", {}, {}, "points"},
+        bst{"best", {best_x[k]}, {be.objective}, "points"};
+    for (const CsvRow& row : t.rows())
+      if (feasibleRow(row)) {
+        sc.x.push_back(t.number(row, vc[k]));
+        sc.y.push_back(t.number(row, oc));
+      }
+    for (std::size_t i = 0; i < local_x.size(); ++i) {
+      loc.x.push_back(local_x[i][k]);
+      loc.y.push_back(local_obj[i]);
+    }
+    s.series = {sc, loc, bst};
+    s.legend_position = "outside";
+    r.plot("scatter_" + pr.names[k], s);
+  }
+  if (!r.quiet()) {
+    std::cout << "rcp_design_optimum: " << pr.objective << " best " << pr.spec.key << " = " << be.objective << " at";
+    for (std::size_t k = 0; k < pr.names.size(); ++k) std::cout << ' ' << pr.names[k] << '=' << best_x[k];
+    std::cout << " (default design: "
+              << (default_error.empty() ? numberText(default_eval.objective) : "no steady state") << "; screening "
+              << screen_ok << '/' << t.rows().size() << " ok; local " << evals << " evaluations in " << local_time
+              << " s, " << best.stop << ")\n";
+  }
+}
+
+}  // namespace
+
+ROVER_STUDY(RcpDesignOptimum);
