@@ -76,6 +76,7 @@ struct Problem {
   std::vector<double> lo, hi, defaults;
   qs::QuasiStaticScenario scenario;
   bool has_torque_limit = false;
+  qs::ClimbableSlopeOptions climb;
 };
 
 Problem load(const study::Parameters& p) {
@@ -128,6 +129,7 @@ Problem load(const study::Parameters& p) {
     pr.defaults.push_back(std::clamp(d.default_value, lo, hi));
   }
   pr.scenario.slope_deg = p.number("slope_deg");
+  pr.climb.tolerance_deg = p.number("slope_tolerance_deg");
   pr.scenario.gravity = pr.base.scenario.gravity;
   pr.scenario.soil = terra::loadSoil(pr.soil_file);
   for (const auto& m : pr.base.motors)
@@ -168,7 +170,7 @@ Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
   qs::QuasiStaticResult r;
   qs::QuasiStaticScenario s = pr.scenario;
   if (pr.objective == "max_slope") {
-    const qs::ClimbableSlope c = qs::maxClimbableSlopeQuasiStatic(d, s);
+    const qs::ClimbableSlope c = qs::maxClimbableSlopeQuasiStatic(d, s, pr.climb);
     r = c.state;
     e.objective = c.slope_deg;
     e.slope_deg = c.slope_deg;
@@ -222,6 +224,11 @@ struct RcpDesignOptimum : study::Study {
     p.addNumber("slope_deg", 10.0, "deg", "slope of min_nfd, max_dbp, min_slip (max_slope ignores it)")
         .atLeast(0)
         .atMost(45);
+    p.addNumber("slope_tolerance_deg", 0.01, "deg",
+                "max_slope: bisection stops at this bracket width (the objective's resolution: it is piecewise "
+                "constant on this scale, which is also what stops BOBYQA)")
+        .atLeast(1e-6)
+        .atMost(1);
     p.addTexts("variables", {"payload_x_m", "bogie_torque_Nm"}, "-",
                "design parameters of the description, each 'name' (its own min/max) or 'name:min:max'");
     p.addInteger("screen_points", 64, "-", "Latin hypercube size of the global phase").atLeast(1).atMost(100000);
@@ -242,7 +249,19 @@ struct RcpDesignOptimum : study::Study {
     plan.outputs = {pr.spec.key,  "objective_minimized", "feasible", "steady_state", "min_normal_N",
                     "nfd_sample_N", "rover_slip",   "slope_deg",          "solves"};
     if (pr.has_torque_limit) plan.outputs.push_back("motor_torque_margin_Nm");
-    plan.evaluate = [pr](const opt::Point& x) -> opt::Outputs {
+    // min_nfd's objective column is nfd_sample_N itself: once.
+    auto dedup = [](opt::Outputs out) {
+      for (std::size_t k = 1; k < out.size(); ++k)
+        if (out[k].first == out[0].first) out.erase(out.begin() + static_cast<std::ptrdiff_t>(k--));
+      return out;
+    };
+    plan.outputs = [&] {
+      std::vector<std::string> o;
+      for (const auto& n : plan.outputs)
+        if (std::find(o.begin(), o.end(), n) == o.end()) o.push_back(n);
+      return o;
+    }();
+    plan.evaluate = [pr, dedup](const opt::Point& x) -> opt::Outputs {
       std::vector<double> v;
       for (const auto& n : pr.names) v.push_back(x.number(n));
       const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -261,7 +280,7 @@ struct RcpDesignOptimum : study::Study {
                             {"slope_deg", e.slope_deg},
                             {"solves", static_cast<double>(e.solves)}};
         if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", e.torque_margin_Nm);
-        return out;
+        return dedup(out);
       } catch (const ComputationError&) {
         opt::Outputs out = {{pr.spec.key, nan},   {"objective_minimized", penalty(0.0)},
                             {"feasible", 0.0},    {"steady_state", 0.0},
@@ -269,7 +288,7 @@ struct RcpDesignOptimum : study::Study {
                             {"rover_slip", nan},  {"slope_deg", nan},
                             {"solves", nan}};
         if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", nan);
-        return out;
+        return dedup(out);
       }
     };
     return plan;

@@ -148,6 +148,29 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_GT(r.num(lo, "slip1"), r.num(hi, "slip1"));
           EXPECT_LT(r.num(lo, "slip2"), r.num(hi, "slip2"));
         }}},
+      {"rcp_design_optimum",
+       {{"objective=min_slip", "screen_points=6", "local_evals=15"},
+        "Issue 16 items 3-5: the local phase (BOBYQA, quasi-static RCP, soil A, 10 deg) ends at a design at "
+        "least as good as every feasible screening design and as the default design, and best.json names it",
+        [](const Results& r, const fs::path& dir) {
+          const auto best = nlohmann::json::parse(readFile(dir / "best.json"));
+          for (const char* k : {"objective", "slip", "design", "constraints", "default_slip", "screening", "local"})
+            EXPECT_TRUE(best.contains(k)) << k;
+          const double slip = best.at("slip").get<double>();
+          EXPECT_GT(slip, 0.0);
+          EXPECT_LE(slip, best.at("default_slip").get<double>());
+          int feasible = 0;
+          for (const CsvRow* x : r.ok())
+            if (r.num(*x, "feasible") > 0.5) {
+              ++feasible;
+              EXPECT_LE(slip, r.num(*x, "slip"));
+              EXPECT_GT(r.num(*x, "min_normal_N"), 0.0);
+            }
+          EXPECT_GT(feasible, 0);
+          EXPECT_GT(best.at("constraints").at("min_normal_N").get<double>(), 0.0);
+          EXPECT_TRUE(fs::exists(dir / "history.csv"));
+          EXPECT_TRUE(fs::exists(dir / "best.set"));
+        }}},
       {"radius_sweep",
        {{"kc_factors=1", "kphi_factors=1", "radii=0.16,0.24"},
         "Fig. 3.5: larger wheels slip less under the same torque; at alpha = 1 the observative model splits the "

@@ -1,0 +1,109 @@
+// rcp_design_optimum beyond its smoke case: on a one-variable problem the
+// optimizer's answer matches a brute-force fine grid of the quasi-static model
+// (an independent path: solveQuasiStatic called here, not through the study);
+// the best design written as --set lines reproduces the objective in
+// `rover_sim --quasi-static`; refused inputs exit 2 and write nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ChildProcess.hpp"
+#include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RoverDescriptionFile.hpp"
+#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
+#include "rover/terramechanics/SoilFile.hpp"
+
+using namespace rover;
+using namespace rover::test;
+
+namespace {
+
+const std::string kSource = ROVER_SOURCE_DIR;
+
+nlohmann::json runStudy(const fs::path& dir, const std::vector<std::string>& sets) {
+  std::vector<std::string> argv = {bin("rcp_design_optimum"), "--out", dir.string(), "--threads", "1", "--quiet"};
+  for (const auto& s : sets) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  std::string err;
+  const int rc = run(argv, dir.string() + ".log", nullptr, &err);
+  EXPECT_EQ(rc, 0) << err;
+  return nlohmann::json::parse(readFile(dir / "best.json"));
+}
+
+TEST(RcpDesignOptimum, OneVariableOptimumMatchesABruteForceGrid) {
+  const fs::path dir = scratch("rcp_design_optimum_1d");
+  const nlohmann::json best = runStudy(dir, {"objective=min_nfd", "variables=bogie_torque_Nm:-60:60", "screen_points=8",
+                                             "local_evals=40", "local_xtol=1e-3"});
+  const double x_opt = best.at("design").at("bogie_torque_Nm").get<double>();
+  const double f_opt = best.at("nfd_sample_N").get<double>();
+  // The grid: 0.25 N m over [-60, 60] (481 solves of the same model).
+  const auto d = description::readRoverDescription(kSource + "/data/rovers/rcp.toml");
+  quasistatic::QuasiStaticScenario s;
+  s.slope_deg = 10.0;
+  s.gravity = d.scenario.gravity;
+  s.soil = terra::loadSoil(kSource + "/data/soils/A.toml");
+  double x_grid = 0.0, f_grid = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 480; ++k) {
+    const double x = -60.0 + 0.25 * k;
+    const double f =
+        quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"bogie_torque_Nm", x}}), s).nfd_sample_N;
+    if (f < f_grid) {
+      f_grid = f;
+      x_grid = x;
+    }
+  }
+  EXPECT_GT(x_grid, -60.0);  // an interior minimum: the comparison is of a real optimum
+  EXPECT_LT(x_grid, 60.0);
+  // Within the grid's half step plus the optimizer's tolerance (1e-3 x 120 N m).
+  EXPECT_NEAR(x_opt, x_grid, 0.125 + 0.12 + 1e-9);
+  // Not worse than the grid beyond what the curvature allows over that
+  // distance (NFD'' ~ 0.05 N per (N m)^2 measured: 0.05 x 0.25^2 ~ 3e-3 N).
+  EXPECT_LE(f_opt, f_grid + 5e-3);
+  // And the optimum's value is the model's at that design (best.json is not stale).
+  const double f_check =
+      quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"bogie_torque_Nm", x_opt}}), s).nfd_sample_N;
+  EXPECT_NEAR(f_opt, f_check, 1e-9 * f_check);
+}
+
+TEST(RcpDesignOptimum, BestSetReproducesTheObjectiveInRoverSimQuasiStatic) {
+  const fs::path dir = scratch("rcp_design_optimum_set");
+  const nlohmann::json best = runStudy(dir, {"objective=min_slip", "screen_points=6", "local_evals=12"});
+  std::vector<std::string> argv = {bin("rover_sim"), "--quasi-static", "--rover", kSource + "/data/rovers/rcp.toml",
+                                   "--soil", "A", "--terrain", "slope:10", "--out", (dir / "sim").string()};
+  std::istringstream set(readFile(dir / "best.set"));
+  std::string flag, assignment;
+  int lines = 0;
+  while (set >> flag >> assignment) {
+    EXPECT_EQ(flag, "--set");
+    argv.push_back(flag);
+    argv.push_back(assignment);
+    ++lines;
+  }
+  EXPECT_EQ(lines, 2);  // payload_x_m, bogie_torque_Nm
+  std::string err;
+  ASSERT_EQ(run(argv, dir / "sim.log", nullptr, &err), 0) << err;
+  const auto summary = nlohmann::json::parse(readFile(dir / "sim" / "summary.json"));
+  // %.10g in best.set: the design to 1e-10 relative, the slip to ~1e-9.
+  EXPECT_NEAR(summary.at("slip").get<double>(), best.at("slip").get<double>(), 1e-8);
+}
+
+TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
+  for (const std::string& bad : {std::string("objective=min_energy"), std::string("objective=fastest"),
+                                 std::string("variables=no_such_parameter"),
+                                 std::string("variables=payload_x_m:-2:0.3")}) {
+    const fs::path dir = scratch("rcp_design_optimum_bad");
+    std::string err;
+    const int rc = run({bin("rcp_design_optimum"), "--out", dir.string(), "--set", bad}, dir.string() + ".log",
+                       nullptr, &err);
+    EXPECT_EQ(rc, 2) << bad;
+    EXPECT_FALSE(fs::exists(dir / "results.csv")) << bad;
+    if (bad == "objective=min_energy") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;
+  }
+}
+
+}  // namespace
