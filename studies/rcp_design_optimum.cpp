@@ -41,6 +41,8 @@
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/BoundedSearch.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RoverModel.hpp"
+#include "rover/rovers/description/RoverSimulation.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/rovers/quasistatic/ClimbableSlope.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
@@ -233,6 +235,10 @@ struct RcpDesignOptimum : study::Study {
                "design parameters of the description, each 'name' (its own min/max) or 'name:min:max'");
     p.addInteger("screen_points", 64, "-", "Latin hypercube size of the global phase").atLeast(1).atMost(100000);
     p.addInteger("local_evals", 60, "-", "evaluation budget of the local phase (BOBYQA)").atLeast(1).atMost(100000);
+    p.addNumber("verify_duration", 4.0, "s",
+                "dynamic verification of the best design (simulateRover, as rover_sim) over this long; 0: none")
+        .atLeast(0)
+        .atMost(60);
     p.addNumber("local_xtol", 1e-3, "-", "local stop: step below this fraction of each variable's range")
         .above(0)
         .atMost(0.5);
@@ -404,6 +410,47 @@ void RcpDesignOptimum::report(study::Report& r) const {
   objectiveOf(best_x, be, be_error);
   writeFileAtomic(r.dir() / "history.csv", hist.str());
 
+  // Dynamic verification of the best design: the same description and
+  // scenario time-stepped as rover_sim does (Azimi damping 600 N s/m for the
+  // start-up only when the soil gives none; it vanishes at steady state).
+  // max_slope: the run climbs the best design's limiting slope, and its slip
+  // is compared (a dynamic max slope would need a bisection of dynamic runs).
+  nlohmann::ordered_json verification = nullptr;
+  const double verify_s = r.params().number("verify_duration");
+  if (verify_s > 0.0) {
+    description::Assignments a;
+    for (std::size_t k = 0; k < best_x.size(); ++k) a.emplace_back(pr.names[k], best_x[k]);
+    const description::RoverDescription d = description::applyDesignParameters(pr.base, a);
+    description::BuildOptions o;
+    o.gravity = pr.scenario.gravity;
+    o.soil = pr.scenario.soil;
+    if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
+    o.terrain.kind = description::TerrainSpec::Kind::Slope;
+    o.terrain.slope_deg = be.slope_deg;
+    if (pr.objective == "max_dbp") o.body_velocity = 0.4 * rimSpeed(d);
+    description::SimulationOptions so;
+    so.duration = verify_s;
+    so.integrator.absolute_tolerance = 1e-12;
+    const auto t0 = std::chrono::steady_clock::now();
+    verification = {{"model", "dynamic"}, {"duration_s", verify_s}, {"slope_deg", be.slope_deg}};
+    try {
+      const description::SimulationResult sim = description::simulateRover(d, description::buildRoverModel(d, o), so);
+      const auto& st = sim.steady;
+      verification["steady_state_reached"] = st.reached;
+      verification["rover_slip"] = st.rover_slip;
+      verification["nfd_sample_N"] = st.nfd_sample;
+      verification["drawbar_pull_N"] = pr.objective == "max_dbp" ? nlohmann::json(st.drawbar_pull) : nlohmann::json(nullptr);
+      verification["quasi_static"] = {{"rover_slip", be.rover_slip}, {"nfd_sample_N", be.nfd_sample_N},
+                                      {pr.spec.key, be.objective}};
+      if (pr.objective == "min_nfd") verification[pr.spec.key] = st.nfd_sample;
+      else if (pr.objective == "min_slip") verification[pr.spec.key] = st.rover_slip;
+      else if (pr.objective == "max_dbp") verification[pr.spec.key] = st.drawbar_pull;
+    } catch (const ComputationError& e) {
+      verification["error"] = e.what();
+    }
+    verification["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
   // best.json and best.set.
   nlohmann::ordered_json j;
   j["objective"] = pr.objective;
@@ -433,6 +480,7 @@ void RcpDesignOptimum::report(study::Report& r) const {
                     {"evaluation_time_s", screen_time}};
   j["local"] = {{"evaluations", evals}, {"stop", best.stop}, {"time_s", local_time},
                 {"evaluations_per_s", local_time > 0 ? evals / local_time : 0.0}};
+  j["dynamic_verification"] = verification;
   writeFileAtomic(r.dir() / "best.json", j.dump(2) + "\n");
   std::string set;
   for (std::size_t k = 0; k < pr.names.size(); ++k) set += "--set " + pr.names[k] + "=" + numberText(best_x[k]) + "\n";

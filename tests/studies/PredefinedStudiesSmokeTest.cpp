@@ -149,7 +149,7 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_LT(r.num(lo, "slip2"), r.num(hi, "slip2"));
         }}},
       {"rcp_design_optimum",
-       {{"objective=min_slip", "screen_points=6", "local_evals=15"},
+       {{"objective=min_slip", "screen_points=6", "local_evals=15", "verify_duration=0"},
         "Issue 16 items 3-5: the local phase (BOBYQA, quasi-static RCP, soil A, 10 deg) ends at a design at "
         "least as good as every feasible screening design and as the default design, and best.json names it",
         [](const Results& r, const fs::path& dir) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ChildProcess.hpp"
+#include "rover/core/Error.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
@@ -38,7 +39,7 @@ nlohmann::json runStudy(const fs::path& dir, const std::vector<std::string>& set
 TEST(RcpDesignOptimum, OneVariableOptimumMatchesABruteForceGrid) {
   const fs::path dir = scratch("rcp_design_optimum_1d");
   const nlohmann::json best = runStudy(dir, {"objective=min_nfd", "variables=bogie_torque_Nm:-60:60", "screen_points=8",
-                                             "local_evals=40", "local_xtol=1e-3"});
+                                             "local_evals=40", "local_xtol=1e-3", "verify_duration=0"});
   const double x_opt = best.at("design").at("bogie_torque_Nm").get<double>();
   const double f_opt = best.at("nfd_sample_N").get<double>();
   // The grid: 0.25 N m over [-60, 60] (481 solves of the same model).
@@ -50,8 +51,12 @@ TEST(RcpDesignOptimum, OneVariableOptimumMatchesABruteForceGrid) {
   double x_grid = 0.0, f_grid = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= 480; ++k) {
     const double x = -60.0 + 0.25 * k;
-    const double f =
-        quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"bogie_torque_Nm", x}}), s).nfd_sample_N;
+    double f = 0.0;
+    try {
+      f = quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"bogie_torque_Nm", x}}), s).nfd_sample_N;
+    } catch (const ComputationError&) {
+      continue;  // no steady state: an infeasible design, as in the study
+    }
     if (f < f_grid) {
       f_grid = f;
       x_grid = x;
@@ -72,7 +77,20 @@ TEST(RcpDesignOptimum, OneVariableOptimumMatchesABruteForceGrid) {
 
 TEST(RcpDesignOptimum, BestSetReproducesTheObjectiveInRoverSimQuasiStatic) {
   const fs::path dir = scratch("rcp_design_optimum_set");
-  const nlohmann::json best = runStudy(dir, {"objective=min_slip", "screen_points=6", "local_evals=12"});
+  const nlohmann::json best =
+      runStudy(dir, {"objective=min_slip", "screen_points=6", "local_evals=12", "verify_duration=4",
+                     "variables=payload_x_m:-0.3:0.5,bogie_torque_Nm:-20:20"});
+  // Inside the box where the quasi-static model is checked against the
+  // dynamic one (README, 20 random designs) the dynamic verification
+  // (simulateRover, 4 s) reaches its steady state at the quasi-static slip
+  // (measured 3e-6 relative). Outside it the optimum need not be reachable
+  // dynamically (payload at -0.525 m, -46 N m: quasi-static slip 0.29, the
+  // dynamic rover slides back), which is what the verification is for.
+  const auto& v = best.at("dynamic_verification");
+  ASSERT_TRUE(v.is_object());
+  ASSERT_FALSE(v.contains("error")) << v.dump();
+  EXPECT_TRUE(v.at("steady_state_reached").get<bool>());
+  EXPECT_NEAR(v.at("slip").get<double>(), best.at("slip").get<double>(), 2e-2 * best.at("slip").get<double>());
   std::vector<std::string> argv = {bin("rover_sim"), "--quasi-static", "--rover", kSource + "/data/rovers/rcp.toml",
                                    "--soil", "A", "--terrain", "slope:10", "--out", (dir / "sim").string()};
   std::istringstream set(readFile(dir / "best.set"));
