@@ -138,6 +138,7 @@ const std::vector<StudyParams> kStudies{
     {"multipass_fig447", "duration", "wheel_radius", "soil"},
     {"multipass_optimum", "wheel_radius", "max_wheel_load", "soils", "no_such_file,B"},
     {"radius_sweep", "radii", "radii", "rover"},
+    {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };
