@@ -32,6 +32,7 @@ set(ROVER_UNITY_SKIP
   rovers/DescriptionParametersTest.cpp
   rovers/RoverBuilderTest.cpp
   rovers/PlanarRoverFileTest.cpp
+  rovers/ClimbableSlopeTest.cpp
   rovers/QuasiStaticRoverTest.cpp
   rovers/VelocityMotorBuilderTest.cpp
   rovers/RcpStaticsTest.cpp
