@@ -124,10 +124,13 @@ TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {text, "--ground mud", "--ground"},
       {text, "--soil no_such_soil", "--soil"},
       // A velocity motor (Eq. 4.4) with a zero gain: file, line and field.
-      {replaced(text, motor_lock, motor_velocity + "k = 0.0"), "",
-       ":" + std::to_string(lineOf(text, motor_lock) + 2) + ": field 'motors.motor_front_starboard.k'"},
-      {replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0"), "",
-       ":" + std::to_string(lineOf(text, motor_lock) + 3) + ": field 'motors.motor_front_starboard.T_lim'"},
+      {replaced(text, motor_lock, motor_velocity + "k = 0.0\n"), "",
+       ":" + std::to_string(lineOf(replaced(text, motor_lock, motor_velocity + "k = 0.0\n"), motor_velocity) + 3) +
+           ": field 'motors.motor_front_starboard.k'"},
+      {replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0\n"), "",
+       ":" + std::to_string(lineOf(replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0\n"),
+                                   motor_velocity) + 4) +
+           ": field 'motors.motor_front_starboard.T_lim'"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     SCOPED_TRACE(cases[k].args + " case " + std::to_string(k));

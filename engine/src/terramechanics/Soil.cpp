@@ -43,7 +43,9 @@ void validateSoil(const Soil& s, const std::string& source) {
   if (!(s.k_c > 0.0 || s.k_phi > 0.0)) throw InputError(source, 0, "k_phi", "k_c and k_phi cannot both be zero");
   requireInRange(s.K, source, "K", R.K_min, R.K_max, false, "shear deformation modulus");
   requireInRange(s.c_z, source, "c_z", 0.0, R.c_z_max, false, "damping");
-  if (s.K_y != 0.0) requireInRange(s.K_y, source, "K_y", R.K_min, R.K_max, false, "lateral shear modulus (0 = same as K)");
+  // No lower bound beyond > 0 for K_y: K_y -> 0 is the saturated (Coulomb)
+  // side-shear limit, a model limit the lateral closed-form test uses.
+  requireInRange(s.K_y, source, "K_y", 0.0, R.K_max, false, "lateral shear modulus (0 = same as K)");
   requireInRange(s.density_kg_m3, source, "density_kg_m3", 0.0, 1e5, true, "density");
   const auto& p = s.stress_peak;
   requireInRange(p.a0, source, "stress_peak.a0", 0.0, 1.0, false, "a0");
