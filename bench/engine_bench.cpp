@@ -119,11 +119,12 @@ BENCHMARK(BM_RoverLikeTree28FactorEveryStep)->Unit(benchmark::kMicrosecond);
 
 // The RCP on soft soil (issue 13 item 9). Wheel motors: the description's
 // lock motors (omega = 0.4 rad/s) replaced by Eq. (4.4) velocity motors,
-// omega_ref = 0.4 rad/s, k = 1000 N m s/rad, T_lim = 40 N m: the steepest
-// wheel torque on this slope is ~25 N m (middle wheels), so the motors stay
-// below their limit with a droop of ~25/1000 = 0.025 rad/s (6 %); a stiff
-// gain and a limit well above the need, as a geared wheel drive would have
+// omega_ref = 0.4 rad/s, k = 1000 N m s/rad, T_lim = 100 N m: a stiff gain
+// and a limit well above the need, as a geared wheel drive would have
 // (THESIS_CH4 A10: T_lim is not given; 24 N m is the step-climbing figure).
+// The calibrated RCP's middle wheels carry ~530 N each on this slope: with
+// T_lim = 40 N m (the value used before the calibration) they saturate, the
+// rover slides back and the set-up fails (Known limits).
 // Soil A with the rover_sim default Azimi damping c_z = 600 N s/m (the file
 // gives none). Set-up (not timed): 0.2 s at 0.1 ms and 2.8 s at 1 ms from
 // the design pose, the wheels sink in and the rover reaches steady
@@ -139,7 +140,7 @@ static void BM_SoftSoilRover28(benchmark::State& state) {
         m.kind = Motor::Kind::Velocity;
         m.omega = 0.4;
         m.k = 1000.0;
-        m.T_lim = 40.0;
+        m.T_lim = 100.0;
       }
   BuildOptions bo;
   bo.gravity = d.scenario.gravity;
