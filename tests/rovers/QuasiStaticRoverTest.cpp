@@ -71,20 +71,52 @@ TEST(QuasiStaticRover, RigidFourWheeledChassisIsNotStaticallyDeterminate) {
   EXPECT_THROW(solveQuasiStatic(d, rigidAtRest(d)), ComputationError);
 }
 
-TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightNearTheStaticLoads) {
+// At rest on soft soil the heavily loaded wheels sink deeper than the others
+// and the bogies pitch, so the loads are not those of the design pose
+// (staticWheelLoads) but of the sunk-in pose. The independent reference at
+// the same physics is the dynamic model settled at rest (simulateRover, the
+// RoverBuilder soft-soil check's options: Azimi damping 600 N s/m, which
+// vanishes at rest, v_eps 0.02 m/s in both): the mean loads over the last
+// 0.25 s of a 1.5 s run. The weight is carried exactly.
+TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightAsTheSettledDynamicModel) {
   const RoverDescription d = rcp();
   QuasiStaticScenario s = scenarioOf(d, 0.0);
   s.drive = QuasiStaticScenario::Drive::Rates;
   s.wheel_rates.assign(d.wheels.size(), 0.0);
   s.body_velocity = 0.0;
+  s.wheel_options.speed_regularization = 0.02;
   const QuasiStaticResult r = solveQuasiStatic(d, s);
+
+  BuildOptions o;
+  o.gravity = d.scenario.gravity;
+  o.at_rest = true;
+  o.soil = terra::loadSoil(d.scenario.soil);
+  o.soil.c_z = 600.0;
+  o.wheel_options.speed_regularization = 0.02;
+  const RoverModel m = buildRoverModel(d, o);
+  SimulationOptions so;
+  so.duration = 1.5;
+  so.integrator.absolute_tolerance = 1e-12;
+  so.integrator.corrector = mbd::Corrector::FixedPoint;  // as RoverBuilder's softNormalForces
+  so.integrator.inner_tolerance = 0.1;
+  so.window_s = 0.25;
+  const SimulationResult dyn = simulateRover(d, m, so);
+  std::vector<double> N(d.wheels.size(), 0.0);
+  int n = 0;
+  for (const Sample& x : dyn.history)
+    if (x.t >= 1.25) {
+      for (std::size_t k = 0; k < N.size(); ++k) N[k] += x.wheels[k].normal;
+      ++n;
+    }
+  ASSERT_GT(n, 0);
   const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
   double sum = 0.0;
   for (std::size_t k = 0; k < r.wheels.size(); ++k) {
+    N[k] /= n;
     sum += r.wheels[k].normal_N;
-    // The sunk-in pose differs slightly from the design pose (as the
-    // dynamic at-rest run: 0.6 %, RoverBuilder test).
-    EXPECT_NEAR(r.wheels[k].normal_N, ref.normal_N[k], 0.01 * ref.normal_N[k]) << r.wheels[k].name;
+    std::printf("%s: quasi-static %.3f N, dynamic at rest %.3f N, design-pose static %.3f N\n",
+                r.wheels[k].name.c_str(), r.wheels[k].normal_N, N[k], ref.normal_N[k]);
+    EXPECT_NEAR(r.wheels[k].normal_N, N[k], 0.01 * N[k]) << r.wheels[k].name;
   }
   EXPECT_NEAR(sum, ref.weight_N, 1e-8 * ref.weight_N);
 }
@@ -151,7 +183,10 @@ TEST(QuasiStaticRover, AgreesWithTheDynamicSteadyStateOnFourRandomDesigns) {
 // prescribed velocity constant torques leave the speed undetermined: an
 // InputError.
 TEST(QuasiStaticRover, TorqueControlAtTheVelocityControlTorquesGivesTheSameState) {
-  const RoverDescription d = applyDesignParameters(rcp(), {{"payload_x_m", 0.25}, {"bogie_torque_Nm", -10.0}});
+  // A bogie torque of +10 N m keeps the light front wheels of the calibrated
+  // RCP on the ground (dynamic run: 34 N each; at -10 N m they lift off, and
+  // there is no steady state with every wheel in contact).
+  const RoverDescription d = applyDesignParameters(rcp(), {{"payload_x_m", 0.25}, {"bogie_torque_Nm", 10.0}});
   QuasiStaticScenario sv = scenarioOf(d, 8.0);
   sv.body_velocity = 0.05;
   const QuasiStaticResult v = solveQuasiStatic(d, sv);

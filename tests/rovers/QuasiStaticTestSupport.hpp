@@ -71,8 +71,14 @@ struct Agreement {
 
 inline double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
-/// n random RCP designs (payload_x_m in [-0.3, 0.5] m, bogie_torque_Nm in
-/// [-20, 20], slope in [0, 12] deg: the rover climbs them all), seeded. Each
+/// n random RCP designs (payload_x_m in [-0.3, 0.2] m, bogie_torque_Nm in
+/// [10, 20], slope in [0, 10] deg), seeded. The ranges are those of the
+/// calibrated rcp.toml (calibrate_rcp): its side bogies carry their front
+/// wheels lightly (162 N of 444 N on the middle ones at rest), and on a
+/// slope a bogie torque below about +10 N m or the payload far forward
+/// lifts them (dynamic runs, e.g. payload 0.25 m, torque 0 N m, 12 deg: front
+/// 0 N, no steady state), so these designs keep every wheel loaded
+/// (dynamic: >= 13 N at the worst corner of the box at 12 deg). Each
 /// design is run twice: free (velocity control at the file's 0.4 rad/s:
 /// normal forces, NFD, rover slip) and at a prescribed body velocity of 60 %
 /// of the rim speed (drawbar-pull scenario: normal forces, NFD, drawbar
@@ -85,7 +91,7 @@ inline Agreement compareRandomDesigns(int n, unsigned seed, double duration = 4.
   const description::RoverDescription base = rcp();
   const double rim = 0.4 * 0.175;
   for (int i = 0; i < n; ++i) {
-    const double x = uniform(-0.3, 0.5), T = uniform(-20.0, 20.0), slope = uniform(0.0, 12.0);
+    const double x = uniform(-0.3, 0.2), T = uniform(10.0, 20.0), slope = uniform(0.0, 10.0);
     const auto d = description::applyDesignParameters(base, {{"payload_x_m", x}, {"bogie_torque_Nm", T}});
     for (bool drawbar : {false, true}) {
       SCOPED_TRACE("design " + std::to_string(i) + (drawbar ? " drawbar" : " free"));

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/multibody/ForceJacobian.hpp"
+#include "rover/multibody/Motors.hpp"
 #include "rover/multibody/MultibodySystem.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/StaticWheelLoads.hpp"
@@ -68,6 +70,11 @@ struct Spin {
   double rate = 0.0;    // Rate [rad/s]
   double torque = 0.0;  // Torque [N m]
   double omega_ref = 0.0, k = 0.0, T_lim = 0.0;  // Eq. (4.4), THESIS_CH4 A10
+  // A description velocity motor is the builder's mbd::VelocityMotor element
+  // (RoverModel::motor_force): its torque is already among the applied
+  // wrenches f_a (and its exact Jacobian in mbd::ForceJacobian), so the spin
+  // balance must not add the law a second time. Its force index, or none.
+  std::optional<mbd::ForceIndex> element;
   // Motor torque on the wheel about its joint axis and its derivative.
   double law(double omega, double& dT) const {
     dT = 0.0;
@@ -180,7 +187,17 @@ Problem::Problem(const RoverDescription& d, const QuasiStaticScenario& s) : d_(d
   bo.gravity = 0.0;
   bo.wheel_options = s.wheel_options;
   if (soft_) bo.soil = s.soil;
-  model_ = buildRoverModel(d, bo);
+  if (s.drive == QuasiStaticScenario::Drive::Description) {
+    model_ = buildRoverModel(d, bo);
+  } else {
+    // Prescribed rates or torques replace the description's motors: a
+    // velocity motor built as the engine's VelocityMotor element would add
+    // its torque to the prescribed one, so it is built as a lock (whose
+    // constraint force is never formed here).
+    RoverDescription without = d;
+    for (Motor& m : without.motors) m.kind = Motor::Kind::Lock;
+    model_ = buildRoverModel(without, bo);
+  }
   mbd::MultibodySystem& sys = *model_.system;
 
   // ---- tree
@@ -364,7 +381,8 @@ Problem::Problem(const RoverDescription& d, const QuasiStaticScenario& s) : d_(d
         break;
       case QuasiStaticScenario::Drive::Description: {
         sp.kind = Spin::Kind::Torque;  // no motor: a free wheel (T = 0)
-        for (const Motor& m : d.motors)
+        for (std::size_t mi = 0; mi < d.motors.size(); ++mi) {
+          const Motor& m = d.motors[mi];
           if (m.joint == d.wheels[k].joint) {
             if (m.kind == Motor::Kind::Lock) {
               sp.kind = Spin::Kind::Rate;
@@ -374,8 +392,10 @@ Problem::Problem(const RoverDescription& d, const QuasiStaticScenario& s) : d_(d
               sp.omega_ref = m.omega * m.shape.value(shape_t);
               sp.k = m.k;
               sp.T_lim = m.T_lim;
+              sp.element = model_.motor_force[mi];
             }
           }
+        }
         break;
       }
     }
@@ -534,7 +554,7 @@ void Problem::evaluate(const State& x, VectorXd& R, MatrixXd* J) {
     if (m >= m_spin0_) {
       const std::size_t k = static_cast<std::size_t>(m - m_spin0_);
       double dT = 0.0;
-      Q += spin_[k].law(x.omega[k], dT);
+      if (!spin_[k].element) Q += spin_[k].law(x.omega[k], dT);
     }
     scale(i) = motions_[static_cast<std::size_t>(m)].moment ? 1.0 / (weight_ * length_) : 1.0 / weight_;
     R(i) = Q * scale(i);
@@ -614,7 +634,7 @@ void Problem::evaluate(const State& x, VectorXd& R, MatrixXd* J) {
       if (spin_unknown_[k] >= 0) {
         double dT = 0.0;
         spin_[k].law(x.omega[k], dT);
-        (*J)(i, spin_unknown_[k]) += dT;
+        if (!spin_[k].element) (*J)(i, spin_unknown_[k]) += dT;
       }
     }
     J->row(i) *= scale(i);
@@ -796,8 +816,12 @@ QuasiStaticResult Problem::report(const State& x, int iterations, double residua
     w.omega_rad_s = x.omega[k];
     double dT = 0.0;
     // Spin balance of the wheel: T + a . n_G = 0.
-    w.motor_torque_Nm = spin_[k].kind == Spin::Kind::Rate ? -column(m_spin0_ + static_cast<int>(k)).dot(F_)
-                                                          : spin_[k].law(x.omega[k], dT);
+    if (spin_[k].kind == Spin::Kind::Rate)
+      w.motor_torque_Nm = -column(m_spin0_ + static_cast<int>(k)).dot(F_);
+    else if (spin_[k].element)
+      w.motor_torque_Nm = data_->forceData<mbd::VelocityMotor::Data>(*spin_[k].element).torque;  // the engine's law
+    else
+      w.motor_torque_Nm = spin_[k].law(x.omega[k], dT);
     normals.push_back(w.normal_N);
     out.wheels.push_back(w);
   }
@@ -884,6 +908,29 @@ QuasiStaticResult Problem::solve() {
                                  formatNumber(s_.slope_deg) + " deg slope: the rover cannot climb (drawbar pull at "
                                  "99.9 % slip " + formatNumber(dbp) + " N < 0, it slides back)");
       }
+    }
+    // Where Newton stalled tells why when nothing else did: a wheel out of
+    // contact (its Jacobian columns vanish: the suspension has no equilibrium
+    // with all wheels on the ground, the dynamic model's wheel lifts), or,
+    // with every wheel loaded, a net force down the travel that no change of
+    // speed or pose reduces (the traction saturated: the rover cannot climb).
+    if (R.allFinite()) {
+      evaluate(x, R, nullptr);
+      const auto& soil = data_->forceData<wheelsoil::WheelSoilData>(*model_.soil);
+      for (std::size_t k = 0; k < nw_; ++k) {
+        const double N = soil.reading(static_cast<int>(k)).forces.normal;
+        if (!(N > 1e-3 * weight_))
+          throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " +
+                                 formatNumber(s_.slope_deg) + " deg slope: wheel '" + d_.wheels[k].name +
+                                 "' lifts off (Newton stalled with its normal force at " + formatNumber(N) + " N)");
+      }
+      Eigen::Index worst = 0;
+      R.cwiseAbs().maxCoeff(&worst);
+      if (V_free_ && equations_[static_cast<std::size_t>(worst)] == m_x_ && R(worst) < 0.0)
+        throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " +
+                               formatNumber(s_.slope_deg) + " deg slope: the rover cannot climb (Newton stalled at " +
+                               formatNumber(report(x, it, residual).rover_slip) + " slip with a net force of " +
+                               formatNumber(R(worst) * weight_) + " N along the travel: the traction saturates)");
     }
     throw ComputationError("quasi-static rover '" + d_.name + "': Newton did not converge in " + std::to_string(it) +
                            " iterations (scaled residual " + formatNumber(residual) + ")");
