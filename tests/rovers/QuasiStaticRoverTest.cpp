@@ -284,14 +284,23 @@ TEST(QuasiStaticRover, LateralModelStraightIsPlanarAndAcrossTheSlopeTheRoverCrab
   const QuasiStaticResult across = solveQuasiStatic(d, s);
   EXPECT_LT(across.lateral_speed_m_s, 0.0);
   // The side forces (along each wheel axis u) hold the rover up the slope:
-  // along l they carry W sin(a) sin(psi) but for the few per cent the normal
-  // forces take, tilted with the wheels by the rover's roll on the cross slope
-  // (measured: 87.5 N against 84.6 N).
+  // along l they carry W sin(a) sin(psi) and the part of the wheels' in-plane
+  // forces (normal stress resultant) that the rover's downhill roll tilts
+  // along -l: each wheel plane tilts by the main body's roll (the bogies turn
+  // about l), so that part is at most sum N_k sin(roll). Measured on the
+  // calibrated RCP (CoM 0.695 m high): 90.1 N against 84.6 N, roll 0.27 deg,
+  // sum N sin(roll) 6.7 N.
   const Vec3 l = across.travel_W.cross(Vec3::UnitY());
-  double side = 0.0;
-  for (std::size_t k = 0; k < across.wheels.size(); ++k) side += across.wheels[k].lateral_N * d.wheels[k].axis_W.dot(l);
+  double side = 0.0, normal_sum = 0.0, roll = std::nan("");
+  for (std::size_t k = 0; k < across.wheels.size(); ++k) {
+    side += across.wheels[k].lateral_N * d.wheels[k].axis_W.dot(l);
+    normal_sum += across.wheels[k].normal_N;
+  }
+  for (const auto& [name, value] : across.unknowns)
+    if (name == "roll_rad") roll = value;
   const double pull = across.weight_N * std::sin(10.0 * M_PI / 180.0) * std::sin(20.0 * M_PI / 180.0);
-  EXPECT_NEAR(side, pull, 0.05 * pull);
+  EXPECT_GT(side, pull);
+  EXPECT_LE(side - pull, normal_sum * std::abs(std::sin(roll)));
   EXPECT_LE(across.residual, 1e-10);
 }
 
@@ -320,10 +329,13 @@ TEST(QuasiStaticRover, NewtonConvergesQuadratically) {
 // Velocity motors (Eq. 4.4, T = min(T_lim, k (omega_ref - omega))) in the
 // description: unsaturated, the steady spin obeys the law, and a stiff gain
 // approaches the rheonomic lock at omega_ref (the same loads within 0.1 %).
+// On the calibrated RCP at 8 deg the front wheels carry only 31 N, so a gain
+// of 1e4 N m s/rad (rate deficit T/k ~ 1e-3 rad/s) still moves them 1.7 %:
+// the stiff gain is 1e6.
 TEST(QuasiStaticRover, VelocityMotorsObeyTheirLawAndAStiffGainApproachesTheLock) {
   const RoverDescription d = rcp();
   const QuasiStaticResult lock = solveQuasiStatic(d, scenarioOf(d, 8.0));
-  for (double k : {50.0, 1e4}) {
+  for (double k : {50.0, 1e6}) {
     SCOPED_TRACE(k);
     RoverDescription v = d;
     for (Motor& m : v.motors) {
