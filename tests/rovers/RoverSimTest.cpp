@@ -123,11 +123,14 @@ TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {text, "--terrain hill:3", "--terrain"},
       {text, "--ground mud", "--ground"},
       {text, "--soil no_such_soil", "--soil"},
-      // A velocity motor (Eq. 4.4) with a zero gain: file, line and field.
-      {replaced(text, motor_lock, motor_velocity + "k = 0.0"), "",
-       ":" + std::to_string(lineOf(text, motor_lock) + 2) + ": field 'motors.motor_front_starboard.k'"},
-      {replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0"), "",
-       ":" + std::to_string(lineOf(text, motor_lock) + 3) + ": field 'motors.motor_front_starboard.T_lim'"},
+      // A velocity motor (Eq. 4.4) with a zero gain: file, line and field (the
+      // motor's type, joint and omega_ref lines, then k on the fourth; the
+      // appended lines end in a newline, as the calibrated rcp.toml puts the
+      // next [[locks]] table right after the motor).
+      {replaced(text, motor_lock, motor_velocity + "k = 0.0\n"), "",
+       ":" + std::to_string(lineOf(text, motor_lock) + 3) + ": field 'motors.motor_front_starboard.k'"},
+      {replaced(text, motor_lock, motor_velocity + "k = 1000.0\nT_lim = -1.0\n"), "",
+       ":" + std::to_string(lineOf(text, motor_lock) + 4) + ": field 'motors.motor_front_starboard.T_lim'"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     SCOPED_TRACE(cases[k].args + " case " + std::to_string(k));
