@@ -63,7 +63,14 @@
 /// model; a payload on a wheel). ComputationError when there is no steady
 /// state: the rover slides back (V <= 0 while driving forward, or Newton
 /// fails and the drawbar pull at 100 % slip is negative: "cannot climb"), a
-/// wheel lifts off (F_n <= 0), Newton does not converge.
+/// wheel lifts off (F_n <= 0, or Newton stalls with a wheel below 1e-3 W),
+/// Newton stalls with every wheel loaded and a net force down the travel
+/// ("cannot climb": the traction saturates), Newton does not converge.
+///
+/// A description velocity motor is the builder's mbd::VelocityMotor element
+/// (RoverModel::motor_force): its torque is among the applied wrenches, so
+/// the spin balance of its wheel adds no law of its own; with prescribed
+/// rates or torques the motors are built as locks.
 
 #include <limits>
 #include <string>
