@@ -65,11 +65,19 @@ echo "   NLopt optima: $OUT/alpha_optimum/results.csv, $OUT/com_optimum/results.
 section "Bogie actuators: sub-mechanism and 0.3 m step climb (Section 4.6.5, Figs. 4.21-4.26, Tables 4.2-4.3)"
 study actuator_design 2>/dev/null | sed "s/^/   /"
 
+section "The RCP in 3-D on soft soil (Sections 4.5-4.6): slip vs NFD, max slope vs NFD, design optimum"
+study nfd_slope_slip --quiet
+study max_slope_vs_nfd --quiet
+study rcp_design_optimum --quiet
+echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
+echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
+
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # The main job leaves the source tree alone: the table goes to the results;
 # scripts/update_chapter4_table.sh results README.md puts it into the README.
 "$BIN/chapter4_table" "$OUT" > "$OUT/chapter4_table.md.tmp" && mv "$OUT/chapter4_table.md.tmp" "$OUT/chapter4_table.md"
-echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows)"
+echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows); the soft-soil RCP rows:"
+grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
 
 section "Browsable report"
 "$BIN/studies" report "$OUT" | sed 's/^/   /'
