@@ -85,8 +85,9 @@ Problem load(const study::Parameters& p) {
   Problem pr;
   pr.objective = p.text("objective");
   if (pr.objective == "min_energy")
-    throw InputError("parameter 'objective': min_energy is not implemented in this slice (the steady-state energy "
-                     "per metre needs the motor power model); use min_nfd, max_slope, max_dbp or min_slip");
+    throw InputError("parameter 'objective': min_energy is not offered: energy per metre needs a motor power "
+                     "model (losses, efficiency) that rover descriptions do not carry (issue 16, open); use "
+                     "min_nfd, max_slope, max_dbp or min_slip");
   const auto it = kObjectives.find(pr.objective);
   if (it == kObjectives.end())
     throw InputError("parameter 'objective': '" + pr.objective + "' is not one of min_nfd, max_slope, max_dbp, min_slip");
@@ -220,7 +221,7 @@ struct RcpDesignOptimum : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addText("objective", "max_slope", "-",
-              "min_nfd | max_slope | max_dbp | min_slip (min_energy: not implemented, refused)");
+              "min_nfd | max_slope | max_dbp | min_slip (min_energy is refused: no motor power model)");
     p.addText("rover", "rcp", "-", "rover description (name in data/rovers/ or path)");
     p.addText("soil", "A", "-", "soil (name in data/soils/ or path)");
     p.addNumber("slope_deg", 10.0, "deg", "slope of min_nfd, max_dbp, min_slip (max_slope ignores it)")
