@@ -36,5 +36,35 @@ TEST(ThesisComparison, WritesTheSixColumnsAndMarksTrendsAndTargets) {
   EXPECT_NE(t.rows()[2].fields[note].find("calibration target"), std::string::npos);
 }
 
+// The one reader gives back what the writer wrote (text fields with commas
+// and quotes, nan, a trend); a trend is what trendRow makes, whatever the
+// unit says: a number in unit "-" is not a trend.
+TEST(ThesisComparison, ReaderRoundTripsAndIsTrendFollowsTheNote) {
+  const test::TestTempDir dir("thesis_comparison");
+  const auto file = dir / "thesis_comparison.csv";
+  const std::vector<ThesisComparisonRow> rows{
+      {"NFD, \"default\", flat", 158.1, 170.25, "N", "thesis L1070, Fig. 4.20a"},
+      {"ratio", 2.0, std::nan(""), "-", "a dimensionless number"},
+      trendRow("lower NFD, lower slip", true, "Spearman rho > 0"),
+      calibrationRow("max slope", 11.0, 12.4, "deg", "thesis L1070")};
+  writeThesisComparison(file, rows);
+  const auto back = readThesisComparison(file);
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(back[k].item, rows[k].item);
+    EXPECT_EQ(back[k].unit, rows[k].unit);
+    EXPECT_EQ(back[k].note, rows[k].note);
+    EXPECT_DOUBLE_EQ(back[k].thesis_value, rows[k].thesis_value);
+    if (std::isnan(rows[k].our_value))
+      EXPECT_TRUE(std::isnan(back[k].our_value));
+    else
+      EXPECT_DOUBLE_EQ(back[k].our_value, rows[k].our_value);
+  }
+  EXPECT_FALSE(isTrend(back[0]));
+  EXPECT_FALSE(isTrend(back[1]));
+  EXPECT_TRUE(isTrend(back[2]));
+  EXPECT_FALSE(isTrend(back[3]));
+}
+
 }  // namespace
 }  // namespace rover::study

@@ -5,18 +5,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
 
 namespace rover::study {
 
 namespace {
-
-double numberOrNan(const CsvTable& t, const CsvRow& row, std::size_t col) {
-  const std::string& f = row.fields[col];
-  if (f == "nan" || f == "-nan") return std::nan("");
-  return t.number(row, col);
-}
 
 std::string escape(const std::string& s) {
   std::string out;
@@ -34,25 +27,12 @@ std::string significant(double x) {
   return buf;
 }
 
-bool isTrend(const ThesisComparisonRow& r) { return r.note.rfind("trend:", 0) == 0; }
-
 std::string yesNo(double x) {
   if (!std::isfinite(x)) return "n/a";
   return x == 1.0 ? "yes" : x == 0.0 ? "no" : significant(x);
 }
 
 }  // namespace
-
-std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file) {
-  const CsvTable t = CsvTable::read(file);
-  const std::size_t item = t.column("item"), thesis = t.column("thesis_value"), ours = t.column("our_value"),
-                    unit = t.column("unit"), note = t.column("note");
-  (void)t.column("relative_difference");  // recomputed from the two values: one definition (ThesisComparison.hpp)
-  std::vector<ThesisComparisonRow> rows;
-  for (const CsvRow& r : t.rows())
-    rows.push_back({r.fields[item], numberOrNan(t, r, thesis), numberOrNan(t, r, ours), r.fields[unit], r.fields[note]});
-  return rows;
-}
 
 std::vector<StudyComparison> readChapter4Results(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;

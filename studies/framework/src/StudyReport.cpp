@@ -15,6 +15,8 @@
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
+#include "rover/core/JsonFile.hpp"
+#include "rover/studies/ThesisComparison.hpp"
 
 namespace rover::study {
 
@@ -231,20 +233,6 @@ std::string jsonText(const nlohmann::json& v) {
   return v.dump();
 }
 
-nlohmann::json readJsonFile(const fs::path& path) {
-  const std::string text = readTextFile(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const auto upto = std::min<std::size_t>(e.byte, text.size());
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + upto, '\n'));
-    throw InputError(path.string(), line, "", "not valid JSON: " + std::string(e.what()));
-  }
-}
-
-bool isTrend(const std::string& unit, const std::string& note) {
-  return unit == "-" || note.rfind("trend:", 0) == 0;
-}
 
 struct Comparison {
   mu::list rows;
@@ -265,28 +253,31 @@ struct Comparison {
   }
 };
 
+/// A value of thesis_comparison.csv as the report shows it (6 significant digits).
+std::string shown(double x) {
+  if (!std::isfinite(x)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 Comparison readComparison(const fs::path& file, const ReportThresholds& th) {
-  const CsvTable t = CsvTable::read(file);
-  const std::size_t ci = t.column("item"), ct = t.column("thesis_value"), co = t.column("our_value"),
-                    cu = t.column("unit"), cr = t.column("relative_difference"), cn = t.column("note");
   Comparison c;
-  for (const auto& row : t.rows()) {
-    const std::string unit = row.fields[cu], note = row.fields[cn];
+  for (const ThesisComparisonRow& row : readThesisComparison(file)) {
     mu::data r;
-    r.set("item", row.fields[ci]);
-    r.set("thesis", row.fields[ct]);
-    r.set("ours", row.fields[co]);
-    r.set("unit", unit);
-    r.set("note", note);
-    if (isTrend(unit, note)) {
-      const bool holds = t.number(row, co) == t.number(row, ct);
+    r.set("item", row.item);
+    r.set("thesis", shown(row.thesis_value));
+    r.set("ours", shown(row.our_value));
+    r.set("unit", row.unit);
+    r.set("note", row.note);
+    if (isTrend(row)) {
+      const bool holds = row.our_value == row.thesis_value;
       ++c.trends;
       c.trends_held += holds;
       r.set("difference", holds ? "holds" : "does not hold");
       r.set("class", holds ? "close" : "far");
     } else {
-      double rel = std::nan("");
-      if (!row.fields[cr].empty()) rel = t.number(row, cr);
+      const double rel = relativeDifference(row.thesis_value, row.our_value);
       const std::string cls = differenceClass(rel, th);
       ++c.numbers;
       c.close += cls == "close";

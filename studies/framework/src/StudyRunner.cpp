@@ -15,6 +15,7 @@
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/CommandLine.hpp"
 #include "rover/core/Error.hpp"
+#include "rover/core/JsonFile.hpp"
 #include "rover/core/Provenance.hpp"
 #include "rover/optimize/sweep/RunLock.hpp"
 
@@ -295,12 +296,10 @@ int runMerge(const Study& study, Prepared& p, const CommandLine& cl) {
   nlohmann::json first_params;
   std::size_t evaluated = 0;
   for (const auto& [shard, path] : metas) {
-    nlohmann::json m;
-    try {
-      m = nlohmann::json::parse(readTextFile(path));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(path.string(), 0, "", std::string("not valid JSON: ") + e.what());
-    }
+    const nlohmann::json m = readJsonFile(path);
+    if (!m.is_object()) throw InputError(path.string(), 1, "", "not a JSON object (a shard's meta.json)");
+    if (!m.contains("parameters") || !m["parameters"].is_object())
+      throw InputError(path.string(), 0, "parameters", "missing or not an object");
     if (m.value("study", "") != name)
       throw InputError(path.string(), 0, "study", "written by study '" + m.value("study", "") + "', not " + name);
     const std::string fp = m.value("fingerprint", "");

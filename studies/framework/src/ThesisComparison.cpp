@@ -5,6 +5,7 @@
 
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Csv.hpp"
+#include "rover/core/Error.hpp"
 
 namespace rover::study {
 
@@ -33,5 +34,22 @@ void writeThesisComparison(const std::filesystem::path& file, const std::vector<
   }
   writeFileAtomic(file, out.str());
 }
+
+std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file) {
+  const CsvTable t = CsvTable::read(file);
+  const std::size_t item = t.column("item"), thesis = t.column("thesis_value"), ours = t.column("our_value"),
+                    unit = t.column("unit"), note = t.column("note");
+  (void)t.column("relative_difference");  // required, but recomputed from the two values
+  const auto numberOrNan = [&t](const CsvRow& row, std::size_t col) {
+    const std::string& f = row.fields[col];
+    return f == "nan" || f == "-nan" ? std::nan("") : t.number(row, col);
+  };
+  std::vector<ThesisComparisonRow> rows;
+  for (const CsvRow& r : t.rows())
+    rows.push_back({r.fields[item], numberOrNan(r, thesis), numberOrNan(r, ours), r.fields[unit], r.fields[note]});
+  return rows;
+}
+
+bool isTrend(const ThesisComparisonRow& row) { return row.note.rfind("trend:", 0) == 0; }
 
 }  // namespace rover::study

@@ -11,7 +11,7 @@
 /// Formatting (so the table reads the same on every machine):
 /// - numbers with 4 significant digits (printf %.4g); "n/a" for a value that
 ///   is not a finite number (a study could not compute it);
-/// - trend rows (unit "-", note "trend: ..."): thesis and ours "yes" or "no",
+/// - trend rows (isTrend: the note begins "trend:"): thesis and ours "yes" or "no",
 ///   no relative difference;
 /// - relative difference in percent with one decimal and a sign ("+0.9 %"),
 ///   empty when the file leaves it empty (thesis value 0 or not finite);
@@ -30,10 +30,6 @@ struct StudyComparison {
   std::string study;
   std::vector<ThesisComparisonRow> rows;
 };
-
-/// Reads one thesis_comparison.csv. InputError (file, line, column) when a
-/// column is missing or a value is neither a number nor "nan".
-std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file);
 
 /// Every <results_dir>/<study>/thesis_comparison.csv, in study-name order.
 /// InputError when results_dir is not a directory or holds none.

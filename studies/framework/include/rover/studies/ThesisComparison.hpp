@@ -36,4 +36,14 @@ double relativeDifference(double thesis_value, double our_value);
 /// Writes `file` atomically (temp + rename) with the columns above.
 void writeThesisComparison(const std::filesystem::path& file, const std::vector<ThesisComparisonRow>& rows);
 
+/// Reads a file written by writeThesisComparison: the one reader (the
+/// Chapter 4 table and the study report use it). InputError (file, line,
+/// column) when a column is missing or a value is neither a number nor "nan".
+/// relative_difference is not read: it is recomputed from the two values
+/// (relativeDifference), so there is one definition.
+std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file);
+
+/// The one definition of a trend row: its note begins with "trend:" (trendRow).
+bool isTrend(const ThesisComparisonRow& row);
+
 }  // namespace rover::study
