@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "rover/core/Error.hpp"
 #include "rover/terramechanics/Multipass.hpp"
@@ -71,4 +72,14 @@ TEST(Multipass, RejectsNonPositiveK) {
   EXPECT_NO_THROW(multipassSoil(s, 23, 1.0));
   EXPECT_THROW(multipassSoil(s, 24, 1.0), rover::InputError);
   EXPECT_THROW(multipassSoil(s, -1, 0.5), rover::InputError);
+}
+
+// The previous pass's slip is computed: NaN or inf there is a failed
+// computation (ComputationError, exit 1), not bad input (InputError, exit 2).
+// The first pass does not read it.
+TEST(Multipass, NonFinitePreviousSlipIsAComputationError) {
+  const Soil s = table411();
+  EXPECT_THROW(multipassSoil(s, 1, std::nan("")), rover::ComputationError);
+  EXPECT_THROW(multipassSoil(s, 2, std::numeric_limits<double>::infinity()), rover::ComputationError);
+  EXPECT_NO_THROW(multipassSoil(s, 0, std::nan("")));
 }

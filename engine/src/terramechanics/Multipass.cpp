@@ -17,6 +17,11 @@ double multipassFactor(const MultipassConstants& m, int previous_passes, double 
 void multipassSoil(const Soil& untouched, int previous_passes, double previous_slip, Soil& out) {
   if (previous_passes < 0)
     throw InputError("multipass: the number of previous passes must be >= 0, got " + std::to_string(previous_passes));
+  // The previous pass's slip comes from a computation (the leading wheel's
+  // state), not from a file: a NaN there is a failed computation, not bad input.
+  if (previous_passes > 0 && !std::isfinite(previous_slip))
+    throw ComputationError("multipass: the slip of the previous pass is not a finite number (" +
+                           formatNumber(previous_slip) + "): the computation of the leading wheel failed");
   const double f = multipassFactor(untouched.multipass, previous_passes, previous_slip);
   if (!(2.0 - f > 0.0))
     throw InputError(untouched.source, 0, "multipass",

@@ -30,7 +30,8 @@ double multipassFactor(const MultipassConstants& constants, int previous_passes,
 
 /// The soil seen by a wheel after `previous_passes` passes over the untouched
 /// soil `untouched`, the last at slip `previous_slip`. Throws InputError when
-/// previous_passes < 0 or K would become zero or negative.
+/// previous_passes < 0 or K would become zero or negative, ComputationError
+/// when previous_slip is not finite (it comes from a computation).
 Soil multipassSoil(const Soil& untouched, int previous_passes, double previous_slip);
 
 /// The same into `out`, touching only the numeric parameters (no allocation:
