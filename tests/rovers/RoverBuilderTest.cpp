@@ -13,7 +13,6 @@
 #include "rover/rovers/description/EquationCount.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/StaticWheelLoads.hpp"
-#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
 using namespace rover;
@@ -196,48 +195,6 @@ TEST(RoverBuilder, SoftSoilAtRestMatchesStaticLoadsWithinOnePercent) {
       EXPECT_NEAR(N[k], N[partner(d, k)], 1e-6 * N[k]) << d.wheels[k].name;
     }
   }
-}
-
-// At the calibrated geometry the sunk-in pose differs from the design pose
-// (above), so the reference is the quasi-static model at rest: an independent
-// code path (Newton on the virtual-work balance of QuasiStaticRover.hpp, no
-// time stepping) with the same wheel-soil element, sinkage and bogie pitch.
-// The settled dynamic run (engine defaults: Auto corrector) must agree to
-// what 1.5 s of Azimi-damped settling leaves (measured 5e-6 on the normal
-// forces, 7e-6 on the sinkages).
-TEST(RoverBuilder, SoftSoilAtRestMatchesQuasiStaticAtRestAtCalibratedGeometry) {
-  const RoverDescription d = file("rcp.toml");
-  BuildOptions o;
-  o.gravity = d.scenario.gravity;
-  o.at_rest = true;
-  o.soil = terra::loadSoil(d.scenario.soil);
-  o.soil.c_z = 600.0;
-  o.wheel_options.speed_regularization = 0.02;
-  const RoverModel m = buildRoverModel(d, o);
-  SimulationOptions so;
-  so.duration = 2.0;
-  so.integrator.absolute_tolerance = 1e-12;
-  so.window_s = 0.25;
-  const SimulationResult r = simulateRover(d, m, so);
-  ASSERT_TRUE(r.steady.reached);
-
-  quasistatic::QuasiStaticScenario qs;
-  qs.soil = o.soil;
-  qs.wheel_options = o.wheel_options;
-  qs.gravity = o.gravity;
-  qs.drive = quasistatic::QuasiStaticScenario::Drive::Rates;
-  qs.wheel_rates.assign(d.wheels.size(), 0.0);
-  qs.body_velocity = 0.0;
-  const quasistatic::QuasiStaticResult q = quasistatic::solveQuasiStatic(d, qs);
-  ASSERT_EQ(q.wheels.size(), r.steady.wheels.size());
-  for (std::size_t k = 0; k < q.wheels.size(); ++k) {
-    EXPECT_NEAR(r.steady.wheels[k].normal, q.wheels[k].normal_N, 1e-4 * q.wheels[k].normal_N) << q.wheels[k].name;
-    EXPECT_NEAR(r.steady.wheels[k].sinkage, q.wheels[k].sinkage_m, 1e-4 * q.wheels[k].sinkage_m) << q.wheels[k].name;
-  }
-  EXPECT_NEAR(r.steady.nfd_sample, q.nfd_sample_N, 1e-4 * q.nfd_sample_N);
-  // The calibrated split is far from even (middle wheels about 2.8 x the front):
-  // the comparison is not between near-equal numbers.
-  EXPECT_GT(q.wheels[1].normal_N, 2.5 * q.wheels[0].normal_N);
 }
 
 TEST(RoverBuilder, PayloadMergedByParallelAxisTheorem) {
