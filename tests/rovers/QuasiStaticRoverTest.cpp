@@ -74,10 +74,13 @@ TEST(QuasiStaticRover, RigidFourWheeledChassisIsNotStaticallyDeterminate) {
 // At rest on soft soil the heavily loaded wheels sink deeper than the others
 // and the bogies pitch, so the loads are not those of the design pose
 // (staticWheelLoads) but of the sunk-in pose. The independent reference at
-// the same physics is the dynamic model settled at rest (simulateRover, the
-// RoverBuilder soft-soil check's options: Azimi damping 600 N s/m, which
-// vanishes at rest, v_eps 0.02 m/s in both): the mean loads over the last
-// 0.25 s of a 1.5 s run. The weight is carried exactly.
+// the same physics is the dynamic model settled at rest (simulateRover with
+// the engine's default corrector; Azimi damping 600 N s/m, which vanishes at
+// rest; v_eps 0.02 m/s in both): its steady-state means. They agree to what
+// 2 s of damped settling leaves (measured 5e-6 on the normal forces, 7e-6 on
+// the sinkages, calibrated rcp.toml), and the weight is carried exactly. The
+// calibrated split is far from even (middle wheels about 2.8 x the front),
+// so this compares unequal numbers.
 TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightAsTheSettledDynamicModel) {
   const RoverDescription d = rcp();
   QuasiStaticScenario s = scenarioOf(d, 0.0);
@@ -95,29 +98,24 @@ TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightAsTheSettledDynamicModel)
   o.wheel_options.speed_regularization = 0.02;
   const RoverModel m = buildRoverModel(d, o);
   SimulationOptions so;
-  so.duration = 1.5;
+  so.duration = 2.0;
   so.integrator.absolute_tolerance = 1e-12;
-  so.integrator.corrector = mbd::Corrector::FixedPoint;  // as RoverBuilder's softNormalForces
-  so.integrator.inner_tolerance = 0.1;
   so.window_s = 0.25;
   const SimulationResult dyn = simulateRover(d, m, so);
-  std::vector<double> N(d.wheels.size(), 0.0);
-  int n = 0;
-  for (const Sample& x : dyn.history)
-    if (x.t >= 1.25) {
-      for (std::size_t k = 0; k < N.size(); ++k) N[k] += x.wheels[k].normal;
-      ++n;
-    }
-  ASSERT_GT(n, 0);
+  ASSERT_TRUE(dyn.steady.reached);
+  ASSERT_EQ(dyn.steady.wheels.size(), r.wheels.size());
   const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
   double sum = 0.0;
   for (std::size_t k = 0; k < r.wheels.size(); ++k) {
-    N[k] /= n;
+    const auto& w = dyn.steady.wheels[k];
     sum += r.wheels[k].normal_N;
-    std::printf("%s: quasi-static %.3f N, dynamic at rest %.3f N, design-pose static %.3f N\n",
-                r.wheels[k].name.c_str(), r.wheels[k].normal_N, N[k], ref.normal_N[k]);
-    EXPECT_NEAR(r.wheels[k].normal_N, N[k], 0.01 * N[k]) << r.wheels[k].name;
+    std::printf("%s: quasi-static %.4f N, dynamic at rest %.4f N, design-pose static %.3f N\n",
+                r.wheels[k].name.c_str(), r.wheels[k].normal_N, w.normal, ref.normal_N[k]);
+    EXPECT_NEAR(r.wheels[k].normal_N, w.normal, 1e-4 * w.normal) << r.wheels[k].name;
+    EXPECT_NEAR(r.wheels[k].sinkage_m, w.sinkage, 1e-4 * w.sinkage) << r.wheels[k].name;
   }
+  EXPECT_NEAR(r.nfd_sample_N, dyn.steady.nfd_sample, 1e-4 * dyn.steady.nfd_sample);
+  EXPECT_GT(r.wheels[1].normal_N, 2.5 * r.wheels[0].normal_N);
   EXPECT_NEAR(sum, ref.weight_N, 1e-8 * ref.weight_N);
 }
 
