@@ -323,4 +323,16 @@ ClimbPose climbAt(const ClimbGeometry& g, double progress, double max_step) {
   return march(g, progress, max_step, nullptr);
 }
 
+std::vector<ClimbPose> climbPath(const ClimbGeometry& g, double progress, int steps) {
+  if (!(progress > 0.0) || steps < 1) throw InputError("climb path: progress must be > 0 and steps >= 1");
+  std::vector<ClimbPose> out;
+  out.reserve(static_cast<std::size_t>(steps) + 1);
+  out.push_back(climbAt(g, 0.0));
+  march(g, progress, progress / steps * (1.0 + 1e-9), [&](const ClimbPose& p) {
+    out.push_back(p);
+    return false;
+  });
+  return out;
+}
+
 }  // namespace rover::study::chapter4

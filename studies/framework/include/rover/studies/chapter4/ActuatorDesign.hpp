@@ -138,4 +138,10 @@ double climbEndProgress(const ClimbGeometry& g, double beyond);
 /// steps of at most `max_step` [m]. ComputationError if Newton fails.
 ClimbPose climbAt(const ClimbGeometry& g, double progress, double max_step = 0.002);
 
+/// Every pose of one march from the design pose to `progress` in `steps`
+/// equal steps (steps + 1 poses, the design pose first): what climbAt does
+/// once per call, for callers that need the whole path (the step_climbing
+/// study's rates by differences). ComputationError if Newton fails.
+std::vector<ClimbPose> climbPath(const ClimbGeometry& g, double progress, int steps);
+
 }  // namespace rover::study::chapter4
