@@ -71,6 +71,8 @@ study max_slope_vs_nfd --quiet
 study rcp_design_optimum --quiet
 echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
+study step_climbing --quiet
+echo "   step_climbing (Section 4.11, quasi-static, rigid step with the corner pin): $OUT/step_climbing/t_max_vs_tg.png"
 
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # The main job leaves the source tree alone: the table goes to the results;

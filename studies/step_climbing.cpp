@@ -141,7 +141,7 @@ struct StepClimbing : study::Study {
       // Statics of every pose away from a phase switch (the rates straddle a kink there).
       double min_normal = std::numeric_limits<double>::infinity(), residual = 0.0;
       for (const ch4::ClimbSample& q : r.samples) {
-        if (q.phase_change) continue;
+        if (q.phase_change || q.speed <= 0.0) continue;  // a kink inside the interval; the stalled pose
         const ch4::ClimbStatics st =
             ch4::climbStatics(c.geometry, c.masses, q.pose, q.torque_front, q.torque_middle, c.T_g);
         min_normal = std::min({min_normal, st.normal_front, st.normal_middle, st.normal_rear});

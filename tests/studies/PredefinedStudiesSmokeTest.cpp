@@ -295,6 +295,33 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"step_climbing",
+       {{"step_heights=0.1,0.3", "bogie_torques=0,30", "resolution=0.002"},
+        "Section 4.11 (Eq. 4.4, quasi-static): a bogie torque that moves load from the front to the middle wheels "
+        "lowers the torque the front wheels' climb needs; a higher step needs more torque; the motors' and the "
+        "bogie torque's work equals the lift weight x h; Newton-Euler statics balances the motor torques",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 4u);
+          for (const char* h : {"0.1", "0.3"})
+            EXPECT_LT(r.num(r.row({{"step_height_m", h}, {"T_g_Nm", "30"}}), "required_front_climb_Nm"),
+                      r.num(r.row({{"step_height_m", h}, {"T_g_Nm", "0"}}), "required_front_climb_Nm"))
+                << h;
+          for (const char* tg : {"0", "30"}) {
+            const CsvRow& lo = r.row({{"step_height_m", "0.1"}, {"T_g_Nm", tg}});
+            const CsvRow& hi = r.row({{"step_height_m", "0.3"}, {"T_g_Nm", tg}});
+            EXPECT_GT(r.num(hi, "required_torque_Nm"), r.num(lo, "required_torque_Nm")) << tg;
+            // The 0.1 m climb completes with the default motors (k omega_ref = 120 N m).
+            ASSERT_EQ(r.num(lo, "completed"), 1.0) << tg;
+            const double lift = r.num(lo, "weight_side_N") * 0.1;
+            EXPECT_NEAR(r.num(lo, "lift_energy_J"), lift, 1e-9 * lift);
+            EXPECT_NEAR(r.num(lo, "motor_work_J") + r.num(lo, "bogie_work_J"), lift, 1e-9 * lift);
+            EXPECT_EQ(r.num(lo, "T_g_applied_Nm"), std::stod(tg));
+          }
+          for (const CsvRow* x : r.ok())
+            EXPECT_LT(r.num(*x, "statics_residual_N"), 0.01 * r.num(*x, "weight_side_N"));
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+          EXPECT_TRUE(fs::exists(dir / "histories.csv"));
+        }}},
       {"com_optimum",
        {{"rovers=juno", "accelerations=0,1", "grid_points=101"},
         "Section 3.5 (Eqs. 3.25-3.26): the optimum equalizes the observative normal reactions; at constant speed "
