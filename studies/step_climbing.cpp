@@ -119,7 +119,11 @@ struct StepClimbing : study::Study {
     p.addNumber("beyond", 0.05, "m", "the climb ends with the rear wheel this far past the corner arc (thesis silent)")
         .atLeast(0)
         .atMost(5);
-    p.addNumber("resolution", 0.001, "m", "progress step of the quasi-static climb").atLeast(1e-5).atMost(0.05);
+    p.addNumber("resolution", 0.00025, "m",
+                "progress step of the quasi-static climb (the peaks right after a contact switch converge linearly: "
+                "1 mm gives them about 1 % low)")
+        .atLeast(1e-5)
+        .atMost(0.05);
   }
 
   study::Plan plan(const study::Parameters& p) const override {
