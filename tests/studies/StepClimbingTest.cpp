@@ -89,6 +89,8 @@ TEST(StepClimbing, TheFlatApproachNeedsNoTorque) {
   EXPECT_NEAR(q.speed, law.omega_ref * c.g.radius, 1e-8);
 }
 
+namespace {
+
 // Largest Newton-Euler residual over the poses away from a contact switch,
 // relative to the forces involved (weight of one side plus the tractions).
 double worstStaticsResidual(const StepCase& c, double T_g, int* checked = nullptr) {
@@ -104,6 +106,8 @@ double worstStaticsResidual(const StepCase& c, double T_g, int* checked = nullpt
   if (checked) *checked = n;
   return worst;
 }
+
+}  // namespace
 
 // Independent check of the virtual-work balance: the two rigid parts in
 // Newton-Euler form (5 unknown contact and pivot forces, 6 equations) are
