@@ -32,6 +32,7 @@ SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil,
   bo.soil = soil;
   bo.terrain = terrain;
   bo.at_rest = at_rest;
+  bo.body_velocity = o.body_velocity;
   bo.wheel_options.speed_regularization = at_rest ? 0.02 : 1e-3;  // rover_sim's values (README)
   const RoverModel model = buildRoverModel(desc, bo);
   SimulationOptions so;

@@ -15,6 +15,7 @@
 /// steady state by the 0.5 s window criterion of RoverSimulation.hpp.
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct RoverRunOptions {
   double settle_s = 0.2;      ///< settling phase [s]
   double settle_step_s = 1e-4;
   double window_s = 0.5;      ///< steady-state window [s]
+  /// Prescribed main-body speed along the travel [m/s] (the winch of the
+  /// drawbar-pull tests, L1300; drawbar pull = its constraint force); NaN: free.
+  double body_velocity = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A soil file for the wheels of `desc` (widths checked) with the rover_sim
