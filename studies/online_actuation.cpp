@@ -1,0 +1,174 @@
+// online_actuation: Fig. 4.32 (Section 4.8.1, L1262-L1265). The RCP in
+// Front_Config (both 11.25 kg elements at the front tip of the main body, no
+// movable element: rcp.toml's configuration, L1057) drives straight on flat
+// soil A, wheels at omega = 0.4 rad/s, body held at 0.027 m/s as in the
+// winch tests ("the angular and translational velocities ... the same as in
+// the previous experiments", L1262); the side-bogie torque is 0, then 16 N m,
+// then 32 N m during the motion. The starboard normal forces and the NFD vs
+// time (Figs. 4.32a-c) and the NFD per stage.
+//
+// Where the thesis is silent: the experiment switched at t = 120 s and 160 s;
+// the thesis simulated "the same scenario ... for a shorter period of time"
+// (L1265) without its times, so here 4 s and 8 s (stage_starts), a 0.5 s ramp,
+// 12 s in all (documented in --list-params and the README). T > 0 is rcp.toml's
+// sign (load from the middle wheels to the front and rear, as L1262 reports).
+// Steady state per stage: StagedRuns.hpp. By symmetry port = starboard, so the
+// per-axle means are the starboard sensors' readings.
+//
+// thesis_comparison.csv: the NFD at T = 0 beside Table 4.7's Front_Config
+// (125 N; the Fig. 4.30b test gave 113 N), at 32 N m beside Table 4.7's
+// experiment 4 (63 N), the drop between them; trends: the NFD falls after each
+// step (L1265) and the middle wheels' load falls while the front and rear
+// wheels' rise (L1262).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "rover/core/Error.hpp"
+#include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RoverDescriptionFile.hpp"
+#include "rover/studies/Study.hpp"
+#include "rover/studies/ThesisComparison.hpp"
+#include "rover/studies/chapter4/StagedRuns.hpp"
+
+using namespace rover;
+namespace ch4 = rover::study::chapter4;
+namespace desc = rover::description;
+
+namespace {
+
+std::string g4(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+struct OnlineActuation : study::Study {
+  study::StudyInfo info() const override {
+    return {"online_actuation",
+            "RCP in Front_Config, side-bogie torque 0 -> 16 -> 32 N m during a drawbar-pull run: normal forces and "
+            "NFD vs time",
+            "Fig. 4.32"};
+  }
+
+  void declare(study::Parameters& p) const override {
+    p.addText("rover", "rcp", "-", "rover description: a name in data/rovers/ or a path");
+    p.addText("soil", "A", "-", "soil (the Mars Dome estimate, Table 4.1 / A.1)");
+    p.addText("configuration", "Front_Config", "-", "configuration of the rover file (L1262: Front_Config)");
+    p.addNumber("omega", 0.4, "rad/s", "wheel rate (L1236, L1262)").atLeast(0.01).atMost(20);
+    p.addNumber("body_velocity", 0.027, "m/s", "prescribed body speed, the winch (L1236, L1262)")
+        .atLeast(0.001)
+        .atMost(5);
+    p.addNumbers("torques", {0, 16, 32}, "N*m", "bogie torque of each stage on both side bogies (L1262)")
+        .atLeast(-100)
+        .atMost(100);
+    p.addNumbers("stage_starts", {0, 4, 8}, "s",
+                 "start of each stage (experiment: 120 s and 160 s; the simulation's times are not given)")
+        .atLeast(0)
+        .atMost(600);
+    p.addNumber("ramp", 0.5, "s", "linear ramp at each stage start (not given)").atLeast(0).atMost(60);
+    p.addNumber("duration", 12.0, "s", "simulated time").atLeast(1).atMost(600);
+    p.addNumber("history_interval", 0.05, "s", "time between history rows (Fig. 4.32)").atLeast(0.01).atMost(10);
+    p.addText("quasi_static", "yes", "-", "also solve each stage quasi-statically (qs_* columns)").oneOf({"yes", "no"});
+  }
+
+  study::Plan plan(const study::Parameters& p) const override {
+    study::Plan plan;
+    const auto rover_file = study::dataFile("rovers", p.text("rover"), ".toml");
+    const auto soil_file = study::dataFile("soils", p.text("soil"), ".toml");
+    plan.inputs = {rover_file, soil_file};
+    const desc::RoverDescription base = desc::applyConfiguration(
+        desc::applyDesignParameters(desc::readRoverDescription(rover_file), {{"wheel_omega_rad_s", p.number("omega")}}),
+        p.text("configuration"));
+    ch4::TorqueProgram prog{p.numbers("stage_starts"), p.numbers("torques"), p.number("ramp")};
+    ch4::checkTorqueProgram(prog, p.number("duration"), 1.0, "parameter 'stage_starts'");
+    ch4::StagedScenario s;
+    s.name = p.text("configuration");
+    s.desc = ch4::withTorqueProgram(base, prog);
+    s.soil = ch4::loadRoverSoil(soil_file, base);
+    s.program = prog;
+    s.run.duration_s = p.number("duration");
+    s.run.body_velocity = p.number("body_velocity");
+    s.quasi_static = p.text("quasi_static") == "yes";
+    auto scenarios = std::make_shared<std::vector<ch4::StagedScenario>>(1, std::move(s));
+    plan.sweep = ch4::stagedSweep(*scenarios, p.number("history_interval"));
+    plan.outputs = ch4::stagedOutputs();
+    plan.evaluate = ch4::stagedEvaluator(scenarios);
+    return plan;
+  }
+
+  void report(study::Report& r) const override {
+    const CsvTable& t = r.results();
+    const std::string name = r.params().text("configuration");
+    const auto st = ch4::stageRows(t, name);
+    auto v = [&](const CsvRow* row, const char* col) { return ch4::cellNumber(t, *row, col); };
+    std::vector<study::ThesisComparisonRow> rows;
+    std::ostringstream summary;
+    bool nfd_down = true, middle_down = true, others_up = true;
+    std::string detail;
+    for (std::size_t s = 0; s < st.size(); ++s) {
+      summary << "  T = " << g4(v(st[s], "torque_Nm")) << " N m: NFD " << g4(v(st[s], "nfd_N"))
+              << " N, starboard loads front / middle / rear " << g4(v(st[s], "front_N")) << " / "
+              << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N")) << " N, DBP "
+              << g4(v(st[s], "drawbar_pull_N")) << " N, steady " << (v(st[s], "steady") == 1.0 ? "yes" : "no")
+              << ", every wheel loaded " << (v(st[s], "wheels_loaded") == 1.0 ? "yes" : "no") << "; quasi-static "
+              << (v(st[s], "qs_ok") == 1.0 ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, loads " +
+                                                 g4(v(st[s], "qs_front_N")) + " / " + g4(v(st[s], "qs_middle_N")) +
+                                                 " / " + g4(v(st[s], "qs_rear_N")) + " N"
+                                           : std::string("no steady state"))
+              << "\n";
+      detail += " T " + g4(v(st[s], "torque_Nm")) + ": NFD " + g4(v(st[s], "nfd_N")) + " N, loads " +
+                g4(v(st[s], "front_N")) + " / " + g4(v(st[s], "middle_N")) + " / " + g4(v(st[s], "rear_N")) + " N;";
+      if (s > 0) {
+        nfd_down = nfd_down && v(st[s], "nfd_N") < v(st[s - 1], "nfd_N");
+        middle_down = middle_down && v(st[s], "middle_N") < v(st[s - 1], "middle_N");
+        others_up = others_up && v(st[s], "front_N") > v(st[s - 1], "front_N") &&
+                    v(st[s], "rear_N") > v(st[s - 1], "rear_N");
+      }
+    }
+    auto state = [&](const CsvRow* row) {
+      return std::string("; ours: steady ") + (v(row, "steady") == 1.0 ? "yes" : "no") + ", every wheel loaded " +
+             (v(row, "wheels_loaded") == 1.0 ? "yes" : "no");
+    };
+    if (!st.empty()) {
+      const bool zero_first = v(st.front(), "torque_Nm") == 0.0, t32_last = v(st.back(), "torque_Nm") == 32.0;
+      if (zero_first)
+        rows.push_back({"NFD, Front_Config, no bogie torque (Fig. 4.32 first part)", 125, v(st.front(), "nfd_N"), "N",
+                        "thesis Table 4.7 experiment 2 (L1310); the Fig. 4.30b test gave 113 N (L1238)" +
+                            state(st.front())});
+      if (t32_last)
+        rows.push_back({"NFD, Front_Config + 32 N m on each side bogie (Fig. 4.32 last part)", 63,
+                        v(st.back(), "nfd_N"), "N", "thesis Table 4.7 experiment 4 (L1313)" + state(st.back())});
+      if (zero_first && t32_last)
+        rows.push_back({"NFD drop from 0 to 32 N m, Front_Config", 125 - 63,
+                        v(st.front(), "nfd_N") - v(st.back(), "nfd_N"), "N",
+                        "thesis Table 4.7 experiments 2 and 4 (125 - 63 N; Fig. 4.32b has no printed values)"});
+    }
+    if (st.size() >= 2) {
+      rows.push_back(study::trendRow("the NFD falls after each bogie-torque step (Fig. 4.32b)", nfd_down,
+                                     "steady NFD of each stage vs the one before:" + detail + " thesis L1265"));
+      rows.push_back(study::trendRow(
+          "each torque step moves load from the middle wheels to the front and rear wheels (Fig. 4.32a)",
+          middle_down && others_up, "starboard per-axle steady loads:" + detail + " thesis L1262"));
+    }
+    study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
+    const std::string title = "RCP " + name + ", T stepped " + "(stage_starts), 0.027 m/s on flat soil " +
+                              r.params().text("soil");
+    r.plot("normal_forces", {title + " (Fig. 4.32c)", "Time [s]", "Starboard normal force [N]",
+                             {ch4::historySeries(t, name, "front_N", "front"),
+                              ch4::historySeries(t, name, "middle_N", "middle"),
+                              ch4::historySeries(t, name, "rear_N", "rear"),
+                              ch4::historySeries(t, name, "torque_Nm", "bogie torque T [N m]", 2)},
+                             "top right", {}});
+    r.plot("nfd", {title + " (Fig. 4.32b)", "Time [s]", "NFD [N] / bogie torque [N m]",
+                   {ch4::historySeries(t, name, "nfd_N", "NFD (sample std)"),
+                    ch4::historySeries(t, name, "torque_Nm", "bogie torque T [N m]", 2)},
+                   "top right", {}});
+    if (!r.quiet()) std::cout << "online_actuation (per stage):\n" << summary.str();
+  }
+};
+
+}  // namespace
+
+ROVER_STUDY(OnlineActuation);
