@@ -144,61 +144,46 @@ struct BogieTorqueSlopes : study::Study {
   void report(study::Report& r) const override {
     const CsvTable& t = r.results();
     const auto& p = r.params();
+    auto v = [&](const CsvRow* row, const char* col) { return ch4::cellNumber(t, *row, col); };
+    auto yes = [&](const CsvRow* row, const char* col) { return v(row, col) == 1.0 ? "yes" : "no"; };
     std::vector<study::ThesisComparisonRow> rows;
-    struct Trend {
-      bool middle_most = true, front_up = true, middle_down = true, nfd_down = true, slip_down = true;
-      std::string detail;
-    } tr;
-    struct ConstantTrend {
-      bool any = false, nfd_down = true, slip_down = true;
-      double last_nfd = 0, last_slip = 0;
-      std::string detail;
-    } ct;
-    std::map<int, double> slip_gain;  // slip at T = 0 minus slip at the last stage
+    // Trends are judged on valid stages only (StagedRuns.hpp: steady, every
+    // wheel loaded, body not tipped); the note counts what was left out.
+    ch4::ValidTrend middle_most, transfer, nfd_down, slip_down, c_nfd, c_slip, q_nfd, q_slip;
+    std::map<int, double> slip_gain;  // slip at the first stage minus at the last, valid stages only
     std::ostringstream summary;
     for (double c : p.numbers("cases")) {
       const int k = static_cast<int>(c);
       const auto st = ch4::stageRows(t, caseName(k));
       if (st.empty()) continue;
-      auto v = [&](const CsvRow* row, const char* col) { return ch4::cellNumber(t, *row, col); };
+      const std::string cs = " case " + std::to_string(k);
       for (std::size_t s = 0; s < st.size(); ++s) {
         const double T = v(st[s], "torque_Nm");
         // The same torque held from t = 0 (constant_duration), if run.
         const auto cst = ch4::stageRows(t, constantName(k, T));
         std::string constant;
-        if (!cst.empty()) {
+        if (!cst.empty())
           constant = "; held from t = 0: NFD " + g4(v(cst[0], "nfd_N")) + " N, slip " + g4(v(cst[0], "slip")) +
-                     ", every wheel loaded " + (v(cst[0], "wheels_loaded") == 1.0 ? "yes" : "no");
-          const double n = v(cst[0], "nfd_N"), sl = v(cst[0], "slip");
-          if (s > 0) {
-            ct.nfd_down = ct.nfd_down && n < ct.last_nfd;
-            ct.slip_down = ct.slip_down && sl < ct.last_slip;
-          }
-          ct.last_nfd = n;
-          ct.last_slip = sl;
-          ct.any = true;
-          ct.detail += " case " + std::to_string(k) + " T " + g4(T) + ": NFD " + g4(n) + " N, slip " + g4(sl) + ";";
-        }
-        const std::string state = std::string("ours: steady ") + (v(st[s], "steady") == 1.0 ? "yes" : "no") +
-                                  ", every wheel loaded " + (v(st[s], "wheels_loaded") == 1.0 ? "yes" : "no") +
-                                  " (front wheels " + g4(v(st[s], "front_N")) + " N)" + constant;
-        summary << "  case " << k << "  T = " << g4(T) << " N m: NFD " << g4(v(st[s], "nfd_N"))
-                << " N, slip " << g4(v(st[s], "slip")) << " (front/middle/rear wheels "
-                << g4(v(st[s], "slip_front")) << " / " << g4(v(st[s], "slip_middle")) << " / "
-                << g4(v(st[s], "slip_rear")) << "), loads " << g4(v(st[s], "front_N")) << " / "
-                << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N")) << " N; "
-                << state.substr(6) << "; quasi-static "
-                << (v(st[s], "qs_ok") == 1.0
-                        ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, slip " + g4(v(st[s], "qs_slip"))
-                        : std::string("no steady state"))
-                << "\n";
+                     ", valid " + yes(cst[0], "valid");
+        const std::string state = std::string("ours: valid ") + yes(st[s], "valid") + " (steady " +
+                                  yes(st[s], "steady") + ", every wheel loaded " + yes(st[s], "wheels_loaded") +
+                                  ", front wheels " + g4(v(st[s], "front_N")) + " N, body pitch " +
+                                  g4(v(st[s], "pitch_deg")) + " deg)" + constant + "; quasi-static " +
+                                  (v(st[s], "qs_ok") == 1.0 ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, slip " +
+                                                                   g4(v(st[s], "qs_slip"))
+                                                             : std::string("no steady state"));
+        summary << "  case " << k << "  T = " << g4(T) << " N m: NFD " << g4(v(st[s], "nfd_N")) << " N, slip "
+                << g4(v(st[s], "slip")) << " (front/middle/rear wheels " << g4(v(st[s], "slip_front")) << " / "
+                << g4(v(st[s], "slip_middle")) << " / " << g4(v(st[s], "slip_rear")) << "), loads "
+                << g4(v(st[s], "front_N")) << " / " << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N"))
+                << " N; " << state.substr(6) << "\n";
         // Compare with Table 4.5 where this stage's torque is the thesis part's.
         if (s < 3 && std::abs(T - kTable45[k - 1][s].torque) < 1e-9) {
           const Part& th = kTable45[k - 1][s];
-          const std::string what = "Table 4.4 case " + std::to_string(k) + " (" + g4(kSlopeDeg[k - 1]) +
-                                   " deg), T = " + g4(T) + " N m";
-          const std::string where = "thesis Table 4.5 (L1220-L1226)" + std::string(k == 2 ? ", L1218" : "") + "; " +
-                                    state;
+          const std::string what =
+              "Table 4.4 case " + std::to_string(k) + " (" + g4(kSlopeDeg[k - 1]) + " deg), T = " + g4(T) + " N m";
+          const std::string where =
+              "thesis Table 4.5 (L1220-L1226)" + std::string(k == 2 ? ", L1218" : "") + "; " + state;
           if (k == 2 && s == 0) {
             rows.push_back(study::calibrationRow("NFD climbing " + what, th.nfd, v(st[s], "nfd_N"), "N",
                                                  "calibrate_rcp; " + where));
@@ -210,27 +195,40 @@ struct BogieTorqueSlopes : study::Study {
           }
         }
         if (s == 0)
-          tr.middle_most = tr.middle_most && v(st[s], "middle_N") > v(st[s], "front_N") &&
-                           v(st[s], "middle_N") > v(st[s], "rear_N");
-        if (s > 0) {
-          tr.nfd_down = tr.nfd_down && v(st[s], "nfd_N") < v(st[s - 1], "nfd_N");
-          tr.slip_down = tr.slip_down && v(st[s], "slip") < v(st[s - 1], "slip");
+          middle_most.add(v(st[s], "valid") == 1.0,
+                          v(st[s], "middle_N") > v(st[s], "front_N") && v(st[s], "middle_N") > v(st[s], "rear_N"),
+                          cs + " loads " + g4(v(st[s], "front_N")) + " / " + g4(v(st[s], "middle_N")) + " / " +
+                              g4(v(st[s], "rear_N")) + " N;");
+        if (s == 0) continue;
+        const CsvRow *a = st[s - 1], *b = st[s];
+        const bool both = v(a, "valid") == 1.0 && v(b, "valid") == 1.0;
+        const std::string step = cs + " T " + g4(v(a, "torque_Nm")) + " -> " + g4(T) + ": ";
+        transfer.add(both, v(b, "front_N") > v(a, "front_N") && v(b, "middle_N") < v(a, "middle_N"),
+                     step + "front " + g4(v(a, "front_N")) + " -> " + g4(v(b, "front_N")) + " N, middle " +
+                         g4(v(a, "middle_N")) + " -> " + g4(v(b, "middle_N")) + " N;");
+        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + g4(v(a, "nfd_N")) + " -> " + g4(v(b, "nfd_N")) + " N;");
+        slip_down.add(both, v(b, "slip") < v(a, "slip"), step + g4(v(a, "slip")) + " -> " + g4(v(b, "slip")) + ";");
+        const auto ca = ch4::stageRows(t, constantName(k, v(a, "torque_Nm"))), cb = ch4::stageRows(t, constantName(k, T));
+        if (!ca.empty() && !cb.empty()) {
+          const bool cv = v(ca[0], "valid") == 1.0 && v(cb[0], "valid") == 1.0;
+          c_nfd.add(cv, v(cb[0], "nfd_N") < v(ca[0], "nfd_N"),
+                    step + g4(v(ca[0], "nfd_N")) + " -> " + g4(v(cb[0], "nfd_N")) + " N;");
+          c_slip.add(cv, v(cb[0], "slip") < v(ca[0], "slip"),
+                     step + g4(v(ca[0], "slip")) + " -> " + g4(v(cb[0], "slip")) + ";");
+        }
+        if (std::isfinite(v(a, "qs_ok"))) {
+          const bool qv = v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0;
+          q_nfd.add(qv, v(b, "qs_nfd_N") < v(a, "qs_nfd_N"),
+                    step + g4(v(a, "qs_nfd_N")) + " -> " + g4(v(b, "qs_nfd_N")) + " N;");
+          q_slip.add(qv, v(b, "qs_slip") < v(a, "qs_slip"), step + g4(v(a, "qs_slip")) + " -> " + g4(v(b, "qs_slip")) + ";");
         }
       }
-      tr.front_up = tr.front_up && v(st.back(), "front_N") > v(st.front(), "front_N");
-      tr.middle_down = tr.middle_down && v(st.back(), "middle_N") < v(st.front(), "middle_N");
-      slip_gain[k] = v(st.front(), "slip") - v(st.back(), "slip");
-      tr.detail += " case " + std::to_string(k) + ": front " + g4(v(st.front(), "front_N")) + " -> " +
-                   g4(v(st.back(), "front_N")) + " N, middle " + g4(v(st.front(), "middle_N")) +
-                   " -> " + g4(v(st.back(), "middle_N")) + " N, NFD " +
-                   g4(v(st.front(), "nfd_N")) + " -> " + g4(v(st.back(), "nfd_N")) +
-                   " N, slip " + g4(v(st.front(), "slip")) + " -> " + g4(v(st.back(), "slip")) +
-                   ";";
+      if (v(st.front(), "valid") == 1.0 && v(st.back(), "valid") == 1.0 && st.size() > 1)
+        slip_gain[k] = v(st.front(), "slip") - v(st.back(), "slip");
 
       // Figs. 4.28-4.29 (and the normal forces behind them) for this case.
       const std::string cn = caseName(k), title = "RCP on Table 4.4 case " + std::to_string(k) + " (" +
-                                                  g4(kSlopeDeg[k - 1]) + " deg), T stepped " +
-                                                  "(stage_starts)";
+                                                  g4(kSlopeDeg[k - 1]) + " deg), T stepped (stage_starts)";
       r.plot("nfd_" + cn, {title + " (Fig. 4.28)", "Time [s]", "NFD [N] / bogie torque [N m]",
                            {ch4::historySeries(t, cn, "nfd_N", "NFD (sample std)"),
                             ch4::historySeries(t, cn, "torque_Nm", "bogie torque T [N m]", 2)},
@@ -244,34 +242,40 @@ struct BogieTorqueSlopes : study::Study {
       r.plot("normal_" + cn, {title, "Time [s]", "Normal force per wheel [N]",
                               {ch4::historySeries(t, cn, "front_N", "front"),
                                ch4::historySeries(t, cn, "middle_N", "middle"),
-                               ch4::historySeries(t, cn, "rear_N", "rear")},
+                               ch4::historySeries(t, cn, "rear_N", "rear"),
+                               ch4::historySeries(t, cn, "pitch_deg", "body pitch [deg]", 2)},
                               "top right", {}});
     }
-    const std::string stepped = "over the stages of every case run;" + tr.detail;
     rows.push_back(study::trendRow("without bogie torque the middle wheels carry most of the weight on the slope",
-                                   tr.middle_most, "middle_N > front_N and rear_N at T = 0 in every case; thesis L1204"));
-    rows.push_back(study::trendRow("the bogie torque moves load from the middle to the front wheels", tr.front_up &&
-                                   tr.middle_down, "front_N up and middle_N down from the first to the last stage, " +
-                                   stepped + " thesis L1204, L1211"));
-    rows.push_back(study::trendRow("each torque increase lowers the NFD (Table 4.5)", tr.nfd_down,
-                                   "nfd_N falls from each stage to the next, every case; thesis Table 4.5, Fig. 4.28"));
-    rows.push_back(study::trendRow("each torque increase lowers the slip (Table 4.5)", tr.slip_down,
-                                   "rover slip falls from each stage to the next, every case; thesis Table 4.5, "
-                                   "Fig. 4.29"));
+                                   middle_most.holds(), middle_most.note("valid T = 0 stages") + " thesis L1204"));
+    rows.push_back(study::trendRow("each bogie-torque step moves load from the middle to the front wheels",
+                                   transfer.holds(), transfer.note("torque steps between valid stages") + " thesis L1204, L1211"));
+    rows.push_back(study::trendRow("each torque increase lowers the NFD (Table 4.5)", nfd_down.holds(),
+                                   nfd_down.note("torque steps between valid stages") + " thesis Table 4.5, Fig. 4.28"));
+    rows.push_back(study::trendRow("each torque increase lowers the slip (Table 4.5)", slip_down.holds(),
+                                   slip_down.note("torque steps between valid stages") + " thesis Table 4.5, Fig. 4.29"));
+    if (c_nfd.pairs + c_nfd.skipped > 0) {
+      rows.push_back(study::trendRow("a larger bogie torque held from the start gives a lower NFD (Table 4.5)",
+                                     c_nfd.holds(), c_nfd.note("torque pairs of valid runs at constant T") +
+                                                        " thesis Table 4.5"));
+      rows.push_back(study::trendRow("a larger bogie torque held from the start gives a lower slip (Table 4.5)",
+                                     c_slip.holds(), c_slip.note("torque pairs of valid runs at constant T") +
+                                                         " thesis Table 4.5"));
+    }
+    if (q_nfd.pairs + q_nfd.skipped > 0) {
+      rows.push_back(study::trendRow("quasi-static: a larger bogie torque gives a lower NFD (Table 4.5)",
+                                     q_nfd.holds(), q_nfd.note("torque steps", "no quasi-static steady state") +
+                                                        " thesis Table 4.5"));
+      rows.push_back(study::trendRow("quasi-static: a larger bogie torque gives a lower slip (Table 4.5)",
+                                     q_slip.holds(), q_slip.note("torque steps", "no quasi-static steady state") +
+                                                         " thesis Table 4.5"));
+    }
     if (slip_gain.count(1) && slip_gain.count(2) && slip_gain.count(3))
       rows.push_back(study::trendRow(
           "the slip gain from the bogie torque is largest on the lowest-k_phi slope (case 1 > 2 > 3)",
           slip_gain[1] > slip_gain[2] && slip_gain[2] > slip_gain[3],
-          "slip(first stage) - slip(last stage): " + g4(slip_gain[1]) + ", " + g4(slip_gain[2]) +
-              ", " + g4(slip_gain[3]) + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
-    if (ct.any) {
-      rows.push_back(study::trendRow("a larger bogie torque held from the start gives a lower NFD (Table 4.5)",
-                                     ct.nfd_down, "runs at constant T (constant_duration s):" + ct.detail +
-                                     " thesis Table 4.5"));
-      rows.push_back(study::trendRow("a larger bogie torque held from the start gives a lower slip (Table 4.5)",
-                                     ct.slip_down, "runs at constant T (constant_duration s):" + ct.detail +
-                                     " thesis Table 4.5"));
-    }
+          "slip(first stage) - slip(last stage): " + g4(slip_gain[1]) + ", " + g4(slip_gain[2]) + ", " +
+              g4(slip_gain[3]) + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
     if (!r.quiet()) std::cout << "bogie_torque_slopes (Table 4.5 per stage):\n" << summary.str();
   }

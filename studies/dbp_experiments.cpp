@@ -134,13 +134,21 @@ struct DbpExperiments : study::Study {
     const CsvTable& t = r.results();
     const auto& p = r.params();
     auto v = [&](const CsvRow* row, const char* col) { return ch4::cellNumber(t, *row, col); };
+    auto yes = [&](const CsvRow* row, const char* col) { return v(row, col) == 1.0 ? "yes" : "no"; };
+    auto state = [&](const CsvRow* row) {
+      return std::string("valid ") + yes(row, "valid") + " (steady " + yes(row, "steady") + ", every wheel loaded " +
+             yes(row, "wheels_loaded") + ", body pitch " + g4(v(row, "pitch_deg")) + " deg); quasi-static " +
+             (v(row, "qs_ok") == 1.0 ? "NFD " + g4(v(row, "qs_nfd_N")) + " N, DBP " + g4(v(row, "qs_drawbar_pull_N")) +
+                                           " N"
+                                     : std::string("no steady state"));
+    };
     std::vector<study::ThesisComparisonRow> rows;
-    std::vector<double> nfd, dbp;  // every stage of every experiment
+    std::vector<double> nfd, dbp, qnfd, qdbp;  // valid stages / quasi-static stages of every experiment
+    int left_out = 0;
     std::vector<PlotSeries> dbp_series, nfd_series;
     std::ostringstream summary;
     std::map<int, const CsvRow*> last;
-    bool rises = true, any_step = false;
-    std::string rise_detail;
+    ch4::ValidTrend rises, q_rises;
     for (double e : p.numbers("experiments")) {
       const int k = static_cast<int>(e);
       const std::string name = "exp" + std::to_string(k);
@@ -148,48 +156,57 @@ struct DbpExperiments : study::Study {
       if (st.empty()) continue;
       last[k] = st.back();
       for (std::size_t s = 0; s < st.size(); ++s) {
-        nfd.push_back(v(st[s], "nfd_N"));
-        dbp.push_back(v(st[s], "drawbar_pull_N"));
+        if (v(st[s], "valid") == 1.0) {
+          nfd.push_back(v(st[s], "nfd_N"));
+          dbp.push_back(v(st[s], "drawbar_pull_N"));
+        } else {
+          ++left_out;
+        }
+        if (v(st[s], "qs_ok") == 1.0) {
+          qnfd.push_back(v(st[s], "qs_nfd_N"));
+          qdbp.push_back(v(st[s], "qs_drawbar_pull_N"));
+        }
         summary << "  experiment " << k << "  T = " << g4(v(st[s], "torque_Nm")) << " N m: NFD "
                 << g4(v(st[s], "nfd_N")) << " N, DBP " << g4(v(st[s], "drawbar_pull_N")) << " N (wheels "
                 << g4(v(st[s], "wheel_dbp_sum_N")) << " N), slip " << g4(v(st[s], "slip")) << ", loads "
                 << g4(v(st[s], "front_N")) << " / " << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N"))
-                << " N, steady " << (v(st[s], "steady") == 1.0 ? "yes" : "no") << ", every wheel loaded "
-                << (v(st[s], "wheels_loaded") == 1.0 ? "yes" : "no") << "; quasi-static "
-                << (v(st[s], "qs_ok") == 1.0 ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, DBP " +
-                                                   g4(v(st[s], "qs_drawbar_pull_N")) + " N"
-                                             : std::string("no steady state"))
-                << "\n";
-        if (s > 0) {
-          any_step = true;
-          const bool up = v(st[s], "drawbar_pull_N") > v(st[s - 1], "drawbar_pull_N");
-          rises = rises && up;
-          rise_detail += " exp. " + std::to_string(k) + " T " + g4(v(st[s - 1], "torque_Nm")) + " -> " +
-                         g4(v(st[s], "torque_Nm")) + " N m: DBP " + g4(v(st[s - 1], "drawbar_pull_N")) + " -> " +
-                         g4(v(st[s], "drawbar_pull_N")) + " N;";
-        }
+                << " N; " << state(st[s]) << "\n";
+        if (s == 0) continue;
+        const CsvRow *a = st[s - 1], *b = st[s];
+        const std::string step = " exp. " + std::to_string(k) + " T " + g4(v(a, "torque_Nm")) + " -> " +
+                                 g4(v(b, "torque_Nm")) + " N m: ";
+        rises.add(v(a, "valid") == 1.0 && v(b, "valid") == 1.0, v(b, "drawbar_pull_N") > v(a, "drawbar_pull_N"),
+                  step + g4(v(a, "drawbar_pull_N")) + " -> " + g4(v(b, "drawbar_pull_N")) + " N;");
+        q_rises.add(v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0, v(b, "qs_drawbar_pull_N") > v(a, "qs_drawbar_pull_N"),
+                    step + g4(v(a, "qs_drawbar_pull_N")) + " -> " + g4(v(b, "qs_drawbar_pull_N")) + " N;");
       }
       rows.push_back({"NFD, experiment " + std::to_string(k) + " of Table 4.7 (" +
                           (k == 1 ? "Rear_Config" : "Front_Config") + ", T = " + g4(v(st.back(), "torque_Nm")) +
                           " N m)",
                       kTable47Nfd[k - 1], v(st.back(), "nfd_N"), "N",
-                      "thesis Table 4.7 (L1306-L1313); ours: the last stage's steady mean, steady " +
-                          std::string(v(st.back(), "steady") == 1.0 ? "yes" : "no") + ", every wheel loaded " +
-                          (v(st.back(), "wheels_loaded") == 1.0 ? "yes" : "no")});
+                      "thesis Table 4.7 (L1306-L1313); ours: the last stage's steady mean, " + state(st.back())});
       dbp_series.push_back(ch4::historySeries(t, name, "drawbar_pull_N", "experiment " + std::to_string(k)));
       nfd_series.push_back(ch4::historySeries(t, name, "nfd_N", "experiment " + std::to_string(k)));
     }
-    if (any_step)
+    if (rises.pairs + rises.skipped > 0) {
       rows.push_back(study::trendRow("the drawbar pull rises after each bogie-torque step (experiments 3 and 4)",
-                                     rises, "steady DBP of each stage vs the stage before:" + rise_detail +
-                                                " thesis L1302, L1315"));
-    if (last.count(1) && last.count(2))
+                                     rises.holds(), rises.note("torque steps between valid stages") + " thesis L1302, L1315"));
+      rows.push_back(study::trendRow("quasi-static: the drawbar pull rises after each bogie-torque step",
+                                     q_rises.holds(),
+                                     q_rises.note("torque steps", "no quasi-static steady state") +
+                                         " thesis L1302, L1315"));
+    }
+    if (last.count(1) && last.count(2)) {
+      const bool both = v(last[1], "valid") == 1.0 && v(last[2], "valid") == 1.0;
       rows.push_back(study::trendRow(
           "experiment 2 (Front_Config) has the lower NFD and the higher drawbar pull than experiment 1 (Rear_Config)",
-          v(last[2], "nfd_N") < v(last[1], "nfd_N") && v(last[2], "drawbar_pull_N") > v(last[1], "drawbar_pull_N"),
-          "ours: exp. 1 NFD " + g4(v(last[1], "nfd_N")) + " N, DBP " + g4(v(last[1], "drawbar_pull_N")) +
-              " N; exp. 2 NFD " + g4(v(last[2], "nfd_N")) + " N, DBP " + g4(v(last[2], "drawbar_pull_N")) +
-              " N; thesis L1302 (Table 4.7: 141 vs 125 N)"));
+          both && v(last[2], "nfd_N") < v(last[1], "nfd_N") &&
+              v(last[2], "drawbar_pull_N") > v(last[1], "drawbar_pull_N"),
+          std::string(both ? "" : "not judged: a stage is not valid; ") + "ours: exp. 1 NFD " +
+              g4(v(last[1], "nfd_N")) + " N, DBP " + g4(v(last[1], "drawbar_pull_N")) + " N (" + state(last[1]) +
+              "); exp. 2 NFD " + g4(v(last[2], "nfd_N")) + " N, DBP " + g4(v(last[2], "drawbar_pull_N")) + " N (" +
+              state(last[2]) + "); thesis L1302 (Table 4.7: 141 vs 125 N)"));
+    }
     // Measured Table 4.6: DBP vs NFD.
     const CsvTable m = CsvTable::read(study::dataFile("experiments", p.text("measured"), ".csv"));
     std::vector<double> mn, md;
@@ -198,14 +215,19 @@ struct DbpExperiments : study::Study {
       md.push_back(m.number(row, m.column("drawbar_pull_N")));
     }
     const double rho_m = mn.size() >= 2 ? opt::spearman(mn, md) : std::nan("");
-    if (nfd.size() >= 2) {
-      const double rho = opt::spearman(nfd, dbp);
-      rows.push_back(study::trendRow("lower NFD, higher drawbar pull at 60 % slip (Table 4.6, Fig. 4.33)", rho < 0.0,
-                                     "Spearman rank correlation of (NFD, DBP) over the " + std::to_string(nfd.size()) +
-                                         " stages of our experiments = " + g4(rho) + "; measured Table 4.6: " +
-                                         g4(rho_m) + " over " + std::to_string(mn.size()) +
-                                         " tests; thesis L1288, L1604"));
-    }
+    const double rho = nfd.size() >= 3 ? opt::spearman(nfd, dbp) : std::nan("");
+    rows.push_back(study::trendRow("lower NFD, higher drawbar pull at 60 % slip (Table 4.6, Fig. 4.33)", rho < 0.0,
+                                   "Spearman rank correlation of (NFD, DBP) over the " + std::to_string(nfd.size()) +
+                                       " valid stages of our experiments (at least 3 needed; " +
+                                       std::to_string(left_out) + " left out: not steady, a wheel off the ground or "
+                                       "the body tipped) = " + g4(rho) + "; measured Table 4.6: " + g4(rho_m) +
+                                       " over " + std::to_string(mn.size()) + " tests; thesis L1288, L1604"));
+    const double qrho = qnfd.size() >= 3 ? opt::spearman(qnfd, qdbp) : std::nan("");
+    rows.push_back(study::trendRow("quasi-static: lower NFD, higher drawbar pull at 60 % slip (Table 4.6)", qrho < 0.0,
+                                   "Spearman rank correlation of the quasi-static (NFD, DBP) over the " +
+                                       std::to_string(qnfd.size()) +
+                                       " stages with a quasi-static steady state (at least 3 needed) = " + g4(qrho) +
+                                       "; measured Table 4.6: " + g4(rho_m) + "; thesis L1288, L1604"));
     // Our DBP beside the measured tests of the same configuration (THESIS_CH4 3.9 mapping, an inference).
     struct Map {
       int exp;
@@ -214,23 +236,25 @@ struct DbpExperiments : study::Study {
     };
     for (const Map& x : {Map{1, 139.4, 268.2, "Rear_Config, T = 0"}, Map{2, 113.2, 272.6, "Front_Config, T = 0"},
                          Map{3, 97.3, 306.8, "Front_Config + 9 N m"},
-                         Map{4, 69.0, 322.9, "Front_Config + 25 N m (ours: the last stage of experiment 4)"}})
+                         Map{4, 69.0, 322.9, "Front_Config + 25 N m (ours: the last stage of experiment 4, 32 N m)"}})
       if (last.count(x.exp))
         rows.push_back({std::string("drawbar pull at 60 % slip, ") + x.what, x.dbp, v(last[x.exp], "drawbar_pull_N"),
                         "N",
-                        "measured Table 4.6 (NFD " + g4(x.nfd) + " N; which test is which configuration is an "
-                        "inference, THESIS_CH4 3.9); ours: experiment " + std::to_string(x.exp) +
-                            ", NFD " + g4(v(last[x.exp], "nfd_N")) + " N"});
+                        "measured Table 4.6 (NFD " + g4(x.nfd) +
+                            " N; which test is which configuration is an inference, THESIS_CH4 3.9); ours: "
+                            "experiment " +
+                            std::to_string(x.exp) + ", NFD " + g4(v(last[x.exp], "nfd_N")) + " N, " +
+                            state(last[x.exp])});
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
 
-    r.plot("drawbar_pull", {"RCP drawbar pull at 0.027 m/s, omega 0.4 rad/s, flat soil " + p.text("soil") +
-                                " (Fig. 4.34b)",
+    r.plot("drawbar_pull", {"RCP drawbar pull at " + g4(p.number("body_velocity")) + " m/s, omega " +
+                                g4(p.number("omega")) + " rad/s, flat soil " + p.text("soil") + " (Fig. 4.34b)",
                             "Time [s]", "Drawbar pull [N]", dbp_series, "bottom right", {}});
     r.plot("nfd", {"NFD during the drawbar-pull experiments", "Time [s]", "NFD [N]", nfd_series, "top right", {}});
-    PlotSeries ours{"ours (every stage, steady mean)", nfd, dbp, "points"}, meas{"measured (Table 4.6)", mn, md,
-                                                                                "linespoints"};
+    PlotSeries ours{"ours, dynamic (valid stages)", nfd, dbp, "points"}, qs{"ours, quasi-static", qnfd, qdbp, "points"},
+        meas{"measured (Table 4.6)", mn, md, "linespoints"};
     r.plot("dbp_vs_nfd", {"Drawbar pull vs NFD at 60 % slip (Table 4.6)", "NFD [N]", "Drawbar pull [N]",
-                          {ours, meas}, "top right", {}});
+                          {ours, qs, meas}, "top right", {}});
     if (!r.quiet()) std::cout << "dbp_experiments (Table 4.7 per stage):\n" << summary.str();
   }
 };

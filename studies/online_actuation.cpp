@@ -105,8 +105,7 @@ struct OnlineActuation : study::Study {
     auto v = [&](const CsvRow* row, const char* col) { return ch4::cellNumber(t, *row, col); };
     std::vector<study::ThesisComparisonRow> rows;
     std::ostringstream summary;
-    bool nfd_down = true, middle_down = true, others_up = true;
-    std::string detail;
+    ch4::ValidTrend nfd_down, transfer, q_nfd;
     for (std::size_t s = 0; s < st.size(); ++s) {
       summary << "  T = " << g4(v(st[s], "torque_Nm")) << " N m: NFD " << g4(v(st[s], "nfd_N"))
               << " N, starboard loads front / middle / rear " << g4(v(st[s], "front_N")) << " / "
@@ -118,18 +117,27 @@ struct OnlineActuation : study::Study {
                                                  " / " + g4(v(st[s], "qs_rear_N")) + " N"
                                            : std::string("no steady state"))
               << "\n";
-      detail += " T " + g4(v(st[s], "torque_Nm")) + ": NFD " + g4(v(st[s], "nfd_N")) + " N, loads " +
-                g4(v(st[s], "front_N")) + " / " + g4(v(st[s], "middle_N")) + " / " + g4(v(st[s], "rear_N")) + " N;";
       if (s > 0) {
-        nfd_down = nfd_down && v(st[s], "nfd_N") < v(st[s - 1], "nfd_N");
-        middle_down = middle_down && v(st[s], "middle_N") < v(st[s - 1], "middle_N");
-        others_up = others_up && v(st[s], "front_N") > v(st[s - 1], "front_N") &&
-                    v(st[s], "rear_N") > v(st[s - 1], "rear_N");
+        const CsvRow *a = st[s - 1], *b = st[s];
+        const bool both = v(a, "valid") == 1.0 && v(b, "valid") == 1.0;
+        const std::string step = " T " + g4(v(a, "torque_Nm")) + " -> " + g4(v(b, "torque_Nm")) + " N m: ";
+        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + g4(v(a, "nfd_N")) + " -> " + g4(v(b, "nfd_N")) + " N;");
+        transfer.add(both,
+                     v(b, "middle_N") < v(a, "middle_N") && v(b, "front_N") > v(a, "front_N") &&
+                         v(b, "rear_N") > v(a, "rear_N"),
+                     step + "loads " + g4(v(a, "front_N")) + " / " + g4(v(a, "middle_N")) + " / " + g4(v(a, "rear_N")) +
+                         " -> " + g4(v(b, "front_N")) + " / " + g4(v(b, "middle_N")) + " / " + g4(v(b, "rear_N")) +
+                         " N;");
+        q_nfd.add(v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0, v(b, "qs_nfd_N") < v(a, "qs_nfd_N"),
+                  step + g4(v(a, "qs_nfd_N")) + " -> " + g4(v(b, "qs_nfd_N")) + " N;");
       }
     }
     auto state = [&](const CsvRow* row) {
-      return std::string("; ours: steady ") + (v(row, "steady") == 1.0 ? "yes" : "no") + ", every wheel loaded " +
-             (v(row, "wheels_loaded") == 1.0 ? "yes" : "no");
+      return std::string("; ours: valid ") + (v(row, "valid") == 1.0 ? "yes" : "no") + " (steady " +
+             (v(row, "steady") == 1.0 ? "yes" : "no") + ", every wheel loaded " +
+             (v(row, "wheels_loaded") == 1.0 ? "yes" : "no") + ", body pitch " + g4(v(row, "pitch_deg")) +
+             " deg); quasi-static " +
+             (v(row, "qs_ok") == 1.0 ? "NFD " + g4(v(row, "qs_nfd_N")) + " N" : std::string("no steady state"));
     };
     if (!st.empty()) {
       const bool zero_first = v(st.front(), "torque_Nm") == 0.0, t32_last = v(st.back(), "torque_Nm") == 32.0;
@@ -143,14 +151,17 @@ struct OnlineActuation : study::Study {
       if (zero_first && t32_last)
         rows.push_back({"NFD drop from 0 to 32 N m, Front_Config", 125 - 63,
                         v(st.front(), "nfd_N") - v(st.back(), "nfd_N"), "N",
-                        "thesis Table 4.7 experiments 2 and 4 (125 - 63 N; Fig. 4.32b has no printed values)"});
+                        "thesis Table 4.7 experiments 2 and 4 (125 - 63 N; Fig. 4.32b has no printed values)" +
+                            state(st.front()) + state(st.back())});
     }
     if (st.size() >= 2) {
-      rows.push_back(study::trendRow("the NFD falls after each bogie-torque step (Fig. 4.32b)", nfd_down,
-                                     "steady NFD of each stage vs the one before:" + detail + " thesis L1265"));
+      rows.push_back(study::trendRow("the NFD falls after each bogie-torque step (Fig. 4.32b)", nfd_down.holds(),
+                                     nfd_down.note("torque steps between valid stages") + " thesis L1265"));
       rows.push_back(study::trendRow(
           "each torque step moves load from the middle wheels to the front and rear wheels (Fig. 4.32a)",
-          middle_down && others_up, "starboard per-axle steady loads:" + detail + " thesis L1262"));
+          transfer.holds(), transfer.note("torque steps between valid stages") + " starboard per-axle steady loads; thesis L1262"));
+      rows.push_back(study::trendRow("quasi-static: the NFD falls after each bogie-torque step", q_nfd.holds(),
+                                     q_nfd.note("torque steps", "no quasi-static steady state") + " thesis L1265"));
     }
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
     const std::string title = "RCP " + name + ", T stepped " + "(stage_starts), 0.027 m/s on flat soil " +
@@ -161,6 +172,8 @@ struct OnlineActuation : study::Study {
                               ch4::historySeries(t, name, "rear_N", "rear"),
                               ch4::historySeries(t, name, "torque_Nm", "bogie torque T [N m]", 2)},
                              "top right", {}});
+    r.plot("body_pitch", {title, "Time [s]", "Main-body pitch [deg]", {ch4::historySeries(t, name, "pitch_deg", "pitch")},
+                          "top right", {}});
     r.plot("nfd", {title + " (Fig. 4.32b)", "Time [s]", "NFD [N] / bogie torque [N m]",
                    {ch4::historySeries(t, name, "nfd_N", "NFD (sample std)"),
                     ch4::historySeries(t, name, "torque_Nm", "bogie torque T [N m]", 2)},

@@ -18,6 +18,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A wheel whose mean normal force is below this fraction of the mean wheel
 // load is off the ground (it reads exactly 0 in the air).
 constexpr double kLoadedFraction = 0.02;
+// A body pitched more than this has tipped over [deg].
+constexpr double kMaxPitchDeg = 30.0;
 
 double pitchDeg(const mbd::Quat& q) {
   const mbd::Mat3 R = q.toRotationMatrix();
@@ -133,7 +135,7 @@ StagedRun runStaged(const StagedScenario& sc) {
 std::vector<std::string> stagedOutputs() {
   return {"torque_Nm",     "from_s",        "to_s",         "steady",          "wheels_loaded",   "nfd_N",
           "slip",          "slip_front",    "slip_middle",  "slip_rear",       "front_N",         "middle_N",
-          "rear_N",        "min_normal_N",  "front_sinkage_m", "pitch_deg",    "drawbar_pull_N",  "wheel_dbp_sum_N",
+          "rear_N",        "min_normal_N",  "front_sinkage_m", "pitch_deg",    "valid",           "drawbar_pull_N",  "wheel_dbp_sum_N",
           "qs_ok",         "qs_nfd_N",      "qs_slip",      "qs_front_N",      "qs_middle_N",     "qs_rear_N",
           "qs_drawbar_pull_N"};
 }
@@ -219,6 +221,10 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
           ++count;
         }
       set("pitch_deg", count ? pitch / count : kNaN);
+      // A steady state of the rover driving on its six wheels: the window
+      // criterion met, every wheel on the ground, the body not tipped over
+      // (the model has no bogie joint stops and no body-ground contact).
+      set("valid", st.mean.reached && st.wheels_loaded && count && std::abs(pitch / count) < kMaxPitchDeg ? 1.0 : 0.0);
       if (sc.quasi_static) {
         set("qs_ok", st.qs_ok ? 1.0 : 0.0);
         if (st.qs_ok) {

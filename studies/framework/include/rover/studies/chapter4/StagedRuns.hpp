@@ -25,7 +25,12 @@
 /// false). A stage whose mean normal force of some wheel is below 2 % of the
 /// mean wheel load has a wheel off the ground (wheels_loaded = 0): the
 /// model's bogies have no joint stops, so such a "steady" state can be a bogie
-/// turning at a constant rate (README "Chapter 4 reproduced").
+/// turning at a constant rate (README "Chapter 4 reproduced"). A stage is
+/// `valid` (a steady state of the rover driving on its six wheels) when it is
+/// steady, every wheel is loaded and the mean body pitch over the averaging
+/// span is below 30 deg in magnitude (above, the body has tipped over: the
+/// model has no body-ground contact); studies compare only valid stages in
+/// their trends.
 ///
 /// Quasi-static column (optional, cheap): rover::quasistatic::solveQuasiStatic
 /// of the same description, terrain, soil and prescribed body velocity with
@@ -126,6 +131,30 @@ PlotSeries historySeries(const CsvTable& results, const std::string& scenario, c
 
 /// The `stage` rows (status ok) of `scenario`, in stage order.
 std::vector<const CsvRow*> stageRows(const CsvTable& results, const std::string& scenario);
+
+/// A trend of a staged study judged over valid stages (or pairs of them) only;
+/// its note counts what was left out.
+struct ValidTrend {
+  int pairs = 0, skipped = 0;
+  bool all = true;
+  std::string detail;
+  void add(bool valid, bool ok, const std::string& d) {
+    if (!valid) {
+      ++skipped;
+      return;
+    }
+    ++pairs;
+    all = all && ok;
+    detail += d;
+  }
+  bool holds() const { return pairs > 0 && all; }
+  /// "over N <what> (M left out: <why>);" and the details.
+  std::string note(const std::string& what,
+                   const std::string& why = "not steady, a wheel off the ground or the body tipped") const {
+    return "over " + std::to_string(pairs) + " " + what + " (" + std::to_string(skipped) + " left out: " + why +
+           ");" + detail;
+  }
+};
 
 /// A number of a results.csv cell, NaN for "nan" or an empty cell.
 double cellNumber(const CsvTable& t, const CsvRow& row, const std::string& column);
