@@ -142,6 +142,9 @@ const std::vector<StudyParams> kStudies{
     {"nfd_slope_slip", "payload_x", "omega", "soil"},
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
+    {"bogie_torque_slopes", "torques", "duration", "rover"},
+    {"online_actuation", "torques", "duration", "soil"},
+    {"dbp_experiments", "exp4_torques", "body_velocity", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };

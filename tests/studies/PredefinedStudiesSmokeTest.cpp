@@ -295,6 +295,75 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"bogie_torque_slopes",
+       {{"cases=2", "torques=20,50", "stage_starts=0,1.5", "ramp=0.5", "duration=3", "constant_duration=2.5",
+         "history_interval=0.5"},
+        "Section 4.7 (L1204, L1211): a larger torque on the side bogies moves load from the middle to the front "
+        "wheels and lowers the NFD; climbing steadily, the wheels' drawbar pulls carry the weight's component "
+        "along the slope; the dynamic steady state equals the quasi-static model's (an independent path)",
+        [](const Results& r, const fs::path& dir) {
+          const CsvRow& t20 = r.row({{"row", "stage"}, {"scenario", "case2_T20"}});
+          const CsvRow& t50 = r.row({{"row", "stage"}, {"scenario", "case2_T50"}});
+          const CsvRow& seq20 = r.row({{"row", "stage"}, {"scenario", "case2"}, {"stage", "0"}});
+          const CsvRow& seq50 = r.row({{"row", "stage"}, {"scenario", "case2"}, {"stage", "1"}});
+          for (const CsvRow* x : {&t20, &t50}) ASSERT_EQ(r.num(*x, "valid"), 1.0);
+          EXPECT_GT(r.num(t50, "front_N"), r.num(t20, "front_N") + 20.0);
+          EXPECT_LT(r.num(t50, "middle_N"), r.num(t20, "middle_N") - 20.0);
+          EXPECT_LT(r.num(t50, "nfd_N"), r.num(t20, "nfd_N"));
+          const double weight = 1424.7, down_slope = weight * std::sin(12.0 * M_PI / 180.0);
+          for (const CsvRow* x : {&t20, &t50}) {
+            EXPECT_NEAR(r.num(*x, "wheel_dbp_sum_N"), down_slope, 0.03 * down_slope);
+            EXPECT_NEAR(2.0 * (r.num(*x, "front_N") + r.num(*x, "middle_N") + r.num(*x, "rear_N")),
+                        weight * std::cos(12.0 * M_PI / 180.0), 0.02 * weight);
+          }
+          // The same torque from t = 0, dynamic vs quasi-static (the sequential run's qs_* columns).
+          EXPECT_NEAR(r.num(t20, "nfd_N"), r.num(seq20, "qs_nfd_N"), 0.03 * r.num(seq20, "qs_nfd_N"));
+          EXPECT_NEAR(r.num(t50, "nfd_N"), r.num(seq50, "qs_nfd_N"), 0.03 * r.num(seq50, "qs_nfd_N"));
+          EXPECT_NEAR(r.num(t50, "slip"), r.num(seq50, "qs_slip"), 0.02);
+          // History rows follow the torque program (20 N m, then ramped to 50 N m over 1.5-2 s).
+          EXPECT_NEAR(r.num(r.row({{"row", "history"}, {"scenario", "case2"}, {"t_s", "1"}}), "torque_Nm"), 20.0, 0.2);
+          EXPECT_NEAR(r.num(r.row({{"row", "history"}, {"scenario", "case2"}, {"t_s", "2.5"}}), "torque_Nm"), 50.0, 1e-9);
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"dbp_experiments",
+       {{"experiments=1", "duration=3", "history_interval=0.5"},
+        "Section 4.9 (L1236, L1300): with the body held at 0.027 m/s and omega = 0.4 rad/s the slip is "
+        "1 - 0.027 / (0.175 x 0.4); the prescribed-velocity constraint force (the drawbar pull) equals the sum of "
+        "the wheels' drawbar pulls on flat ground at steady state, and the quasi-static model's",
+        [](const Results& r, const fs::path& dir) {
+          const CsvRow& e1 = r.row({{"row", "stage"}, {"scenario", "exp1"}});
+          ASSERT_EQ(r.num(e1, "valid"), 1.0);
+          EXPECT_NEAR(r.num(e1, "slip"), 1.0 - 0.027 / (0.175 * 0.4), 2e-3);
+          const double dbp = r.num(e1, "drawbar_pull_N");
+          EXPECT_GT(dbp, 0.0);
+          EXPECT_NEAR(dbp, r.num(e1, "wheel_dbp_sum_N"), 0.01 * dbp);
+          EXPECT_NEAR(dbp, r.num(e1, "qs_drawbar_pull_N"), 0.03 * dbp);
+          EXPECT_NEAR(2.0 * (r.num(e1, "front_N") + r.num(e1, "middle_N") + r.num(e1, "rear_N")), 1424.7,
+                      0.02 * 1424.7);
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"online_actuation",
+       {{"stage_starts=0,1,2.5", "ramp=0.5", "duration=4", "history_interval=0.5"},
+        "Section 4.8.1 (L1262): in Front_Config a larger side-bogie torque (16 -> 32 N m) takes load off the middle "
+        "wheels and puts it on the front and rear wheels (quasi-static model, the rover driven at 0.027 m/s on "
+        "flat soil: the normal forces carry the weight)",
+        [](const Results& r, const fs::path& dir) {
+          const CsvRow& a = r.row({{"row", "stage"}, {"stage", "1"}});
+          const CsvRow& b = r.row({{"row", "stage"}, {"stage", "2"}});
+          ASSERT_EQ(r.num(a, "qs_ok"), 1.0);
+          ASSERT_EQ(r.num(b, "qs_ok"), 1.0);
+          EXPECT_EQ(r.num(a, "torque_Nm"), 16.0);
+          EXPECT_EQ(r.num(b, "torque_Nm"), 32.0);
+          EXPECT_LT(r.num(b, "qs_middle_N"), r.num(a, "qs_middle_N"));
+          EXPECT_GT(r.num(b, "qs_front_N"), r.num(a, "qs_front_N"));
+          EXPECT_GT(r.num(b, "qs_rear_N"), r.num(a, "qs_rear_N"));
+          EXPECT_LT(r.num(b, "qs_nfd_N"), r.num(a, "qs_nfd_N"));
+          for (const CsvRow* x : {&a, &b})
+            EXPECT_NEAR(2.0 * (r.num(*x, "qs_front_N") + r.num(*x, "qs_middle_N") + r.num(*x, "qs_rear_N")), 1424.7,
+                        1e-3 * 1424.7);
+          EXPECT_NEAR(r.num(r.row({{"row", "history"}, {"t_s", "1.5"}}), "torque_Nm"), 16.0, 1e-9);
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
       {"com_optimum",
        {{"rovers=juno", "accelerations=0,1", "grid_points=101"},
         "Section 3.5 (Eqs. 3.25-3.26): the optimum equalizes the observative normal reactions; at constant speed "
