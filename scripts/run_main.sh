@@ -69,6 +69,11 @@ section "The RCP in 3-D on soft soil (Sections 4.5-4.6): slip vs NFD, max slope 
 study nfd_slope_slip --quiet
 study max_slope_vs_nfd --quiet
 study rcp_design_optimum --quiet
+# Bogie torque during the motion (Sections 4.7-4.9), shortened: full runs at the defaults take 3-16 s CPU.
+study bogie_torque_slopes --quiet --set duration=5 --set stage_starts=0,1.5,3 --set ramp=0.5 \
+  --set constant_duration=2.5 --set history_interval=0.1
+study online_actuation --quiet --set duration=6 --set stage_starts=0,2,4 --set ramp=0.5 --set history_interval=0.1
+study dbp_experiments --quiet --set duration=6 --set step_times=2,4 --set history_interval=0.1
 echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 
