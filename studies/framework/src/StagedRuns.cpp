@@ -60,10 +60,10 @@ void checkTorqueProgram(const TorqueProgram& p, double duration_s, double min_ho
   for (std::size_t k = 1; k < p.start_s.size(); ++k)
     if (!(p.start_s[k - 1] + (k > 1 ? p.ramp_s : 0.0) + min_hold_s <= p.start_s[k]))
       throw InputError(field_name + ": stage " + std::to_string(k) + " starts before stage " + std::to_string(k - 1) +
-                       " has held its torque for " + std::to_string(min_hold_s) + " s after its ramp");
+                       " has held its torque for " + formatNumber(min_hold_s) + " s after its ramp");
   if (!(p.start_s.back() + (p.start_s.size() > 1 ? p.ramp_s : 0.0) + min_hold_s <= duration_s))
-    throw InputError(field_name + ": the last stage holds its torque for less than " + std::to_string(min_hold_s) +
-                     " s before the end of the run (duration " + std::to_string(duration_s) + " s)");
+    throw InputError(field_name + ": the last stage holds its torque for less than " + formatNumber(min_hold_s) +
+                     " s before the end of the run (duration " + formatNumber(duration_s) + " s)");
 }
 
 RoverDescription withTorqueProgram(const RoverDescription& desc, const TorqueProgram& p) {
