@@ -143,6 +143,9 @@ const std::vector<StudyParams> kStudies{
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
     {"step_climbing", "bogie_torques", "resolution", "rover"},
+    {"bogie_torque_slopes", "torques", "duration", "rover"},
+    {"online_actuation", "torques", "duration", "soil"},
+    {"dbp_experiments", "exp4_torques", "body_velocity", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };
