@@ -321,6 +321,7 @@ const std::map<std::string, SmokeCase>& smokeCases() {
             EXPECT_LT(r.num(*x, "statics_residual_N"), 0.01 * r.num(*x, "weight_side_N"));
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
           EXPECT_TRUE(fs::exists(dir / "histories.csv"));
+        }}},
       {"bogie_torque_slopes",
        {{"cases=2", "torques=20,50", "stage_starts=0,1.5", "ramp=0.5", "duration=3", "constant_duration=2.5",
          "history_interval=0.5"},
