@@ -22,8 +22,14 @@
 //   max_dbp    drawbar pull on the slope at a prescribed 60 % slip: body
 //              velocity 0.4 x the mean rim speed omega r of the motors
 //   min_slip   rover slip on the slope
-//   min_energy refused (InputError): the steady-state power of the wheel
-//              motors per metre needs the motor model, not in this slice.
+//   min_energy energy per metre on the slope, sum_k T_k omega_k / V
+//              (RcpModels.hpp: mechanical shaft energy; motor and electrical
+//              losses are not modelled, documented choice)
+// Variable torque_ratio (not a description parameter: the study's own): the
+// wheels become torque-controlled with the front -> middle -> rear split
+// alpha^axle (RcpModels.hpp), the total torque the one that climbs steadily
+// at torque_speed_m_s; max_dbp is refused with it (the drawbar pull is zero
+// by construction), max_slope bisects on the torque-split climb.
 // Constraints: every normal force > 0 (solveQuasiStatic fails on lift-off:
 // min_normal_N is the margin), every velocity motor's torque <= T_lim
 // (motor_torque_margin_Nm; only when the description has velocity motors).
@@ -47,6 +53,7 @@
 #include "rover/rovers/quasistatic/ClimbableSlope.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/studies/Study.hpp"
+#include "rover/studies/chapter4/RcpModels.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
 using namespace rover;
@@ -66,7 +73,13 @@ const std::map<std::string, ObjectiveSpec> kObjectives = {
     {"max_slope", {"max_slope_deg", true, "Max. climbable slope [deg]"}},
     {"max_dbp", {"drawbar_pull_N", true, "Drawbar pull at 60 % slip [N]"}},
     {"min_slip", {"slip", false, "Rover slip [-]"}},
+    {"min_energy", {"energy_J_per_m", false, "Energy per metre (shaft) [J/m]"}},
 };
+namespace ch4 = rover::study::chapter4;
+// The study's own design variable (RcpModels.hpp) and its default range
+// (documented choice: a factor 4 either way, the Chapter 3 alpha_sweep range).
+constexpr const char* kTorqueRatio = "torque_ratio";
+constexpr double kTorqueRatioMin = 0.25, kTorqueRatioMax = 4.0;
 
 // The design problem, built from the parameters (plan() and report()).
 struct Problem {
@@ -79,18 +92,17 @@ struct Problem {
   qs::QuasiStaticScenario scenario;
   bool has_torque_limit = false;
   qs::ClimbableSlopeOptions climb;
+  int torque_ratio = -1;        // index of torque_ratio in names, -1: the description's drive
+  double torque_speed = 0.05;   // [m/s] body speed of the torque-split steady state
 };
 
 Problem load(const study::Parameters& p) {
   Problem pr;
   pr.objective = p.text("objective");
-  if (pr.objective == "min_energy")
-    throw InputError("parameter 'objective': min_energy is not offered: energy per metre needs a motor power "
-                     "model (losses, efficiency) that rover descriptions do not carry (issue 16, open); use "
-                     "min_nfd, max_slope, max_dbp or min_slip");
   const auto it = kObjectives.find(pr.objective);
   if (it == kObjectives.end())
-    throw InputError("parameter 'objective': '" + pr.objective + "' is not one of min_nfd, max_slope, max_dbp, min_slip");
+    throw InputError("parameter 'objective': '" + pr.objective +
+                     "' is not one of min_nfd, max_slope, max_dbp, min_slip, min_energy");
   pr.spec = it->second;
   pr.rover_file = study::dataFile("rovers", p.text("rover"), ".toml");
   pr.base = description::readRoverDescription(pr.rover_file);
@@ -110,10 +122,26 @@ Problem load(const study::Parameters& p) {
       hi = std::strtod(rest.substr(c2 + 1).c_str(), &end);
       if (*end) throw InputError("parameter 'variables': bad max in '" + v + "'");
     }
+    if (name == kTorqueRatio) {
+      if (std::isnan(lo)) {
+        lo = kTorqueRatioMin;
+        hi = kTorqueRatioMax;
+      }
+      if (!(std::isfinite(lo) && std::isfinite(hi) && lo > 0.0 && lo < hi))
+        throw InputError("parameter 'variables': bounds of 'torque_ratio' must satisfy 0 < min < max");
+      if (pr.torque_ratio >= 0) throw InputError("parameter 'variables': 'torque_ratio' given twice");
+      pr.torque_ratio = static_cast<int>(pr.names.size());
+      pr.names.push_back(name);
+      pr.lo.push_back(lo);
+      pr.hi.push_back(hi);
+      pr.defaults.push_back(std::clamp(1.0, lo, hi));  // equal torques
+      continue;
+    }
     const int k = pr.base.parameter(name);
     if (k < 0) {
       std::string known;
       for (const auto& d : pr.base.parameters) known += (known.empty() ? "" : ", ") + d.name;
+      known += std::string(", ") + kTorqueRatio + " (the study's)";
       throw InputError("parameter 'variables': the rover has no design parameter '" + name + "'; known: " + known);
     }
     if (std::find(pr.names.begin(), pr.names.end(), name) != pr.names.end())
@@ -135,8 +163,12 @@ Problem load(const study::Parameters& p) {
   pr.climb.tolerance_deg = p.number("slope_tolerance_deg");
   pr.scenario.gravity = pr.base.scenario.gravity;
   pr.scenario.soil = terra::loadSoil(pr.soil_file);
+  pr.torque_speed = p.number("torque_speed_m_s");
+  if (pr.torque_ratio >= 0 && pr.objective == "max_dbp")
+    throw InputError("parameter 'objective': max_dbp is not offered with the variable torque_ratio (the torque-split "
+                     "steady state has zero drawbar pull by construction)");
   for (const auto& m : pr.base.motors)
-    if (m.kind == description::Motor::Kind::Velocity) pr.has_torque_limit = true;
+    if (m.kind == description::Motor::Kind::Velocity && pr.torque_ratio < 0) pr.has_torque_limit = true;
   return pr;
 }
 
@@ -145,7 +177,10 @@ struct Evaluation {
   double objective = 0.0;       // natural units, sign as named (max_* larger is better)
   double min_normal_N = 0.0;    // lift-off margin
   double torque_margin_Nm = std::numeric_limits<double>::infinity();  // min over velocity motors of T_lim - T
-  double nfd_sample_N = 0.0, rover_slip = 0.0, slope_deg = 0.0;
+  double nfd_sample_N = 0.0, rover_slip = 0.0, slope_deg = 0.0, energy_J_per_m = 0.0;
+  double total_torque_Nm = std::numeric_limits<double>::quiet_NaN();  // torque split only
+  std::vector<double> wheel_torques_Nm;                                // torque split only
+  double body_speed_m_s = 0.0;
   int solves = 0;
   bool feasible() const { return min_normal_N > 0.0 && torque_margin_Nm >= 0.0; }
 };
@@ -165,14 +200,42 @@ double rimSpeed(const description::RoverDescription& d) {
   return sum / n;
 }
 
-Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
+// The description of design x (torque_ratio is not one of its parameters).
+description::RoverDescription designOf(const Problem& pr, const std::vector<double>& x) {
   description::Assignments a;
-  for (std::size_t k = 0; k < x.size(); ++k) a.emplace_back(pr.names[k], x[k]);
-  const description::RoverDescription d = description::applyDesignParameters(pr.base, a);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (static_cast<int>(k) != pr.torque_ratio) a.emplace_back(pr.names[k], x[k]);
+  return description::applyDesignParameters(pr.base, a);
+}
+
+Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
+  const description::RoverDescription d = designOf(pr, x);
   Evaluation e;
   qs::QuasiStaticResult r;
   qs::QuasiStaticScenario s = pr.scenario;
-  if (pr.objective == "max_slope") {
+  if (pr.torque_ratio >= 0) {
+    const double alpha = x[static_cast<std::size_t>(pr.torque_ratio)];
+    ch4::TorqueSplitState st;
+    if (pr.objective == "max_slope") {
+      const ch4::TorqueSplitSlope c =
+          ch4::maxClimbableSlopeTorqueSplit(d, s, alpha, pr.torque_speed, pr.climb.tolerance_deg, pr.climb.slip_limit,
+                                            pr.climb.max_slope_deg);
+      st = c.state;
+      e.objective = e.slope_deg = c.slope_deg;
+      e.solves = c.solves;
+    } else {
+      st = ch4::solveTorqueSplit(d, s, alpha, pr.torque_speed);
+      e.slope_deg = s.slope_deg;
+      e.solves = st.solves;
+    }
+    r = st.state;
+    e.total_torque_Nm = st.total_torque_Nm;
+    e.wheel_torques_Nm = st.wheel_torques_Nm;
+    e.energy_J_per_m = ch4::energyPerMetre(r);
+    if (pr.objective == "min_nfd") e.objective = r.nfd_sample_N;
+    else if (pr.objective == "min_slip") e.objective = r.rover_slip;
+    else if (pr.objective == "min_energy") e.objective = e.energy_J_per_m;
+  } else if (pr.objective == "max_slope") {
     const qs::ClimbableSlope c = qs::maxClimbableSlopeQuasiStatic(d, s, pr.climb);
     r = c.state;
     e.objective = c.slope_deg;
@@ -183,8 +246,14 @@ Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
     r = qs::solveQuasiStatic(d, s);
     e.slope_deg = s.slope_deg;
     e.solves = 1;
-    e.objective = pr.objective == "min_nfd" ? r.nfd_sample_N : pr.objective == "max_dbp" ? r.drawbar_pull_N : r.rover_slip;
+    e.energy_J_per_m = ch4::energyPerMetre(r);
+    e.objective = pr.objective == "min_nfd"    ? r.nfd_sample_N
+                  : pr.objective == "max_dbp"  ? r.drawbar_pull_N
+                  : pr.objective == "min_slip" ? r.rover_slip
+                                               : e.energy_J_per_m;
   }
+  if (pr.objective == "max_slope" && pr.torque_ratio < 0) e.energy_J_per_m = ch4::energyPerMetre(r);
+  e.body_speed_m_s = r.body_speed_m_s;
   e.nfd_sample_N = r.nfd_sample_N;
   e.rover_slip = r.rover_slip;
   e.min_normal_N = std::numeric_limits<double>::infinity();
@@ -221,7 +290,7 @@ struct RcpDesignOptimum : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addText("objective", "max_slope", "-",
-              "min_nfd | max_slope | max_dbp | min_slip (min_energy is refused: no motor power model)");
+              "min_nfd | max_slope | max_dbp | min_slip | min_energy (shaft energy per metre, no motor losses)");
     p.addText("rover", "rcp", "-", "rover description (name in data/rovers/ or path)");
     p.addText("soil", "A", "-", "soil (name in data/soils/ or path)");
     p.addNumber("slope_deg", 10.0, "deg", "slope of min_nfd, max_dbp, min_slip (max_slope ignores it)")
@@ -234,6 +303,11 @@ struct RcpDesignOptimum : study::Study {
         .atMost(1);
     p.addTexts("variables", {"payload_x_m", "bogie_torque_Nm"}, "-",
                "design parameters of the description, each 'name' (its own min/max) or 'name:min:max'");
+    p.addNumber("torque_speed_m_s", 0.05, "m/s",
+                "variable torque_ratio: body speed of the torque-split steady state (free with constant torques; "
+                "enters only through the wheel model's 1 mm/s speed regularization)")
+        .above(0)
+        .atMost(1);
     p.addInteger("screen_points", 64, "-", "Latin hypercube size of the global phase").atLeast(1).atMost(100000);
     p.addInteger("local_evals", 60, "-", "evaluation budget of the local phase (BOBYQA)").atLeast(1).atMost(100000);
     p.addNumber("verify_duration", 4.0, "s",
@@ -254,8 +328,9 @@ struct RcpDesignOptimum : study::Study {
     plan.sweep = opt::Sweep::latinHypercube(box, static_cast<std::size_t>(p.integer("screen_points")),
                                             static_cast<std::uint64_t>(p.integer("seed")));
     plan.outputs = {pr.spec.key,  "objective_minimized", "feasible", "steady_state", "min_normal_N",
-                    "nfd_sample_N", "rover_slip",   "slope_deg",          "solves"};
+                    "nfd_sample_N", "rover_slip",   "slope_deg",          "solves", "energy_J_per_m"};
     if (pr.has_torque_limit) plan.outputs.push_back("motor_torque_margin_Nm");
+    if (pr.torque_ratio >= 0) plan.outputs.push_back("total_torque_Nm");
     // min_nfd's objective column is nfd_sample_N itself: once.
     auto dedup = [](opt::Outputs out) {
       for (std::size_t k = 1; k < out.size(); ++k)
@@ -285,16 +360,19 @@ struct RcpDesignOptimum : study::Study {
                             {"nfd_sample_N", e.nfd_sample_N},
                             {"rover_slip", e.rover_slip},
                             {"slope_deg", e.slope_deg},
-                            {"solves", static_cast<double>(e.solves)}};
+                            {"solves", static_cast<double>(e.solves)},
+                            {"energy_J_per_m", e.energy_J_per_m}};
         if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", e.torque_margin_Nm);
+        if (pr.torque_ratio >= 0) out.emplace_back("total_torque_Nm", e.total_torque_Nm);
         return dedup(out);
       } catch (const ComputationError&) {
         opt::Outputs out = {{pr.spec.key, nan},   {"objective_minimized", penalty(0.0)},
                             {"feasible", 0.0},    {"steady_state", 0.0},
                             {"min_normal_N", nan}, {"nfd_sample_N", nan},
                             {"rover_slip", nan},  {"slope_deg", nan},
-                            {"solves", nan}};
+                            {"solves", nan},      {"energy_J_per_m", nan}};
         if (pr.has_torque_limit) out.emplace_back("motor_torque_margin_Nm", nan);
+        if (pr.torque_ratio >= 0) out.emplace_back("total_torque_Nm", nan);
         return dedup(out);
       }
     };
@@ -362,7 +440,8 @@ void RcpDesignOptimum::report(study::Report& r) const {
   std::ostringstream hist;
   hist << "evaluation";
   for (const auto& n : pr.names) hist << ',' << n;
-  hist << ',' << pr.spec.key << ",objective_minimized,min_normal_N,nfd_sample_N,rover_slip,feasible,model,time_s,error\n";
+  hist << ',' << pr.spec.key
+       << ",objective_minimized,min_normal_N,nfd_sample_N,rover_slip,energy_J_per_m,feasible,model,time_s,error\n";
   int evals = 0;
   std::vector<double> conv_x, conv_best, conv_f;
   std::vector<std::vector<double>> local_x;
@@ -383,7 +462,8 @@ void RcpDesignOptimum::report(study::Report& r) const {
       if (c == ',' || c == '\n' || c == '"') c = ';';
     hist << ',' << (ok ? numberText(e.objective) : "") << ',' << numberText(v) << ','
          << (ok ? numberText(e.min_normal_N) : "") << ',' << (ok ? numberText(e.nfd_sample_N) : "") << ','
-         << (ok ? numberText(e.rover_slip) : "") << ',' << (ok && e.feasible() ? 1 : 0) << ",quasi_static,"
+         << (ok ? numberText(e.rover_slip) : "") << ',' << (ok ? numberText(e.energy_J_per_m) : "") << ','
+         << (ok && e.feasible() ? 1 : 0) << ",quasi_static,"
          << numberText(dt) << ',' << error << '\n';
     running = std::min(running, v);
     conv_x.push_back(evals);
@@ -419,9 +499,9 @@ void RcpDesignOptimum::report(study::Report& r) const {
   nlohmann::ordered_json verification = nullptr;
   const double verify_s = r.params().number("verify_duration");
   if (verify_s > 0.0) {
-    description::Assignments a;
-    for (std::size_t k = 0; k < best_x.size(); ++k) a.emplace_back(pr.names[k], best_x[k]);
-    const description::RoverDescription d = description::applyDesignParameters(pr.base, a);
+    const description::RoverDescription d =
+        pr.torque_ratio >= 0 ? ch4::torqueDrivenDescription(designOf(pr, best_x), be.wheel_torques_Nm)
+                             : designOf(pr, best_x);
     description::BuildOptions o;
     o.gravity = pr.scenario.gravity;
     o.soil = pr.scenario.soil;
@@ -429,6 +509,9 @@ void RcpDesignOptimum::report(study::Report& r) const {
     o.terrain.kind = description::TerrainSpec::Kind::Slope;
     o.terrain.slope_deg = be.slope_deg;
     if (pr.objective == "max_dbp") o.body_velocity = 0.4 * rimSpeed(d);
+    // Torque split: constant wheel torques (internal torques on the wheels) at
+    // the prescribed body speed; the drawbar pull should be ~0.
+    if (pr.torque_ratio >= 0) o.body_velocity = pr.torque_speed;
     description::SimulationOptions so;
     so.duration = verify_s;
     so.integrator.absolute_tolerance = 1e-12;
@@ -440,12 +523,15 @@ void RcpDesignOptimum::report(study::Report& r) const {
       verification["steady_state_reached"] = st.reached;
       verification["rover_slip"] = st.rover_slip;
       verification["nfd_sample_N"] = st.nfd_sample;
-      verification["drawbar_pull_N"] = pr.objective == "max_dbp" ? nlohmann::json(st.drawbar_pull) : nlohmann::json(nullptr);
+      verification["drawbar_pull_N"] = std::isfinite(o.body_velocity) ? nlohmann::json(st.drawbar_pull)
+                                                                       : nlohmann::json(nullptr);
+      if (pr.torque_ratio < 0) verification["energy_J_per_m"] = ch4::dynamicEnergyPerMetre(d, st);
       verification["quasi_static"] = {{"rover_slip", be.rover_slip}, {"nfd_sample_N", be.nfd_sample_N},
-                                      {pr.spec.key, be.objective}};
+                                      {"energy_J_per_m", be.energy_J_per_m}, {pr.spec.key, be.objective}};
       if (pr.objective == "min_nfd") verification[pr.spec.key] = st.nfd_sample;
       else if (pr.objective == "min_slip") verification[pr.spec.key] = st.rover_slip;
       else if (pr.objective == "max_dbp") verification[pr.spec.key] = st.drawbar_pull;
+      else if (pr.objective == "min_energy" && pr.torque_ratio < 0) verification[pr.spec.key] = verification["energy_J_per_m"];
     } catch (const ComputationError& e) {
       verification["error"] = e.what();
     }
@@ -461,6 +547,16 @@ void RcpDesignOptimum::report(study::Report& r) const {
   j["soil_file"] = pr.soil_file.string();
   j["slope_deg"] = pr.objective == "max_slope" ? nlohmann::json(nullptr) : nlohmann::json(pr.scenario.slope_deg);
   j["model"] = "quasi_static";
+  j["energy_J_per_m"] = be.energy_J_per_m;
+  j["energy_note"] = "mechanical shaft energy sum T omega / V; motor and electrical losses not modelled";
+  if (pr.torque_ratio >= 0)
+    j["drive"] = {{"kind", "torque_split"},
+                  {"torque_ratio", best_x[static_cast<std::size_t>(pr.torque_ratio)]},
+                  {"body_speed_m_s", pr.torque_speed},
+                  {"total_torque_Nm", be.total_torque_Nm},
+                  {"wheel_torques_Nm", be.wheel_torques_Nm}};
+  else
+    j["drive"] = {{"kind", "description"}};
   nlohmann::ordered_json design = nlohmann::ordered_json::object(), def = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < pr.names.size(); ++k) {
     design[pr.names[k]] = best_x[k];
@@ -484,7 +580,10 @@ void RcpDesignOptimum::report(study::Report& r) const {
   j["dynamic_verification"] = verification;
   writeFileAtomic(r.dir() / "best.json", j.dump(2) + "\n");
   std::string set;
-  for (std::size_t k = 0; k < pr.names.size(); ++k) set += "--set " + pr.names[k] + "=" + numberText(best_x[k]) + "\n";
+  // torque_ratio is the study's variable, not a description parameter: it
+  // stays in best.json only.
+  for (std::size_t k = 0; k < pr.names.size(); ++k)
+    if (static_cast<int>(k) != pr.torque_ratio) set += "--set " + pr.names[k] + "=" + numberText(best_x[k]) + "\n";
   writeFileAtomic(r.dir() / "best.set", set);
 
   // Convergence plot.

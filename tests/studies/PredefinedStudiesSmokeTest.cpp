@@ -18,6 +18,9 @@
 #include "rover/core/Csv.hpp"
 #include "rover/rovers/ObservativeModel.hpp"
 #include "rover/rovers/PlanarRoverFile.hpp"
+#include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RoverDescriptionFile.hpp"
+#include "rover/rovers/description/StaticWheelLoads.hpp"
 
 using namespace rover;
 using namespace rover::test;
@@ -168,6 +171,62 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_GT(best.at("constraints").at("min_normal_N").get<double>(), 0.0);
           EXPECT_TRUE(fs::exists(dir / "history.csv"));
           EXPECT_TRUE(fs::exists(dir / "best.set"));
+        }}},
+      {"rcp_com_sweep",
+       {{"values=-0.3,0,0.3", "slope_deg=0", "dynamic_points=0"},
+        "Issue 16 / Fig. 3.7 on the RCP: at slope 0 the observative loads are the statically determinate loads "
+        "(StaticWheelLoads, computed here); the observative and quasi-static NFD rank the CoM positions alike",
+        [](const Results& r, const fs::path& dir) {
+          const auto base = description::readRoverDescription(std::string(ROVER_SOURCE_DIR "/data/rovers/rcp.toml"));
+          auto cell = [&](const CsvRow& row, const std::string& c) { return std::strtod(r.text(row, c).c_str(), nullptr); };
+          for (const CsvRow* x : r.ok()) {
+            const auto d = description::applyDesignParameters(base, {{"payload_x_m", r.num(*x, "payload_x_m")}});
+            const auto L = description::staticWheelLoads(d, d.scenario.gravity);
+            // Wheels in description order: front, middle, front, middle, rear, rear.
+            EXPECT_NEAR(cell(*x, "obs_front_N"), 0.5 * (L.normal_N[0] + L.normal_N[2]), 1e-6 * L.weight_N);
+            EXPECT_NEAR(cell(*x, "obs_middle_N"), 0.5 * (L.normal_N[1] + L.normal_N[3]), 1e-6 * L.weight_N);
+            EXPECT_NEAR(cell(*x, "obs_rear_N"), 0.5 * (L.normal_N[4] + L.normal_N[5]), 1e-6 * L.weight_N);
+            EXPECT_EQ(cell(*x, "qs_steady"), 1.0);
+          }
+          const CsvTable ta = CsvTable::read(dir / "trend_agreement.csv");
+          for (const CsvRow& row : ta.rows()) {
+            const std::string& rho = row.fields[ta.column("spearman")];
+            if (rho.empty()) continue;
+            EXPECT_GE(std::stod(rho), -1.0);
+            EXPECT_LE(std::stod(rho), 1.0);
+            if (row.fields[ta.column("pair")] == "NFD: observative vs quasi-static") EXPECT_DOUBLE_EQ(std::stod(rho), 1.0);
+          }
+        }}},
+      {"rcp_radius_sweep",
+       {{"values=0.2,0.25,0.3", "dynamic_points=0"},
+        "Fig. 3.5 on the RCP: larger wheels slip less on the 10 deg slope; the observative (rigid, equal-friction) "
+        "torque is W sin(a) r",
+        [](const Results& r, const fs::path&) {
+          const auto base = description::readRoverDescription(std::string(ROVER_SOURCE_DIR "/data/rovers/rcp.toml"));
+          auto cell = [&](const CsvRow& row, const std::string& c) { return std::strtod(r.text(row, c).c_str(), nullptr); };
+          const CsvRow &small = r.row({{"wheel_radius_m", "0.2"}}), &large = r.row({{"wheel_radius_m", "0.3"}});
+          EXPECT_LT(cell(large, "qs_slip"), cell(small, "qs_slip"));
+          for (const CsvRow* x : r.ok()) {
+            const double rad = r.num(*x, "wheel_radius_m");
+            const auto d = description::applyDesignParameters(base, {{"wheel_radius_m", rad}});
+            const double W = d.totalMass() * d.scenario.gravity;
+            EXPECT_NEAR(cell(*x, "obs_torque_Nm"), W * std::sin(10.0 * M_PI / 180.0) * rad, 1e-9 * W * rad);
+          }
+        }}},
+      {"rcp_alpha_sweep",
+       {{"values=1,1.25", "dynamic_points=1"},
+        "Fig. 3.3b on the RCP (bogie torque 60 N m, 5 deg): more torque to the rear lowers the front slip and "
+        "raises the rear slip; the dynamic run with the quasi-static torques holds the prescribed speed with "
+        "~zero drawbar pull at the quasi-static slip",
+        [](const Results& r, const fs::path&) {
+          auto cell = [&](const CsvRow& row, const std::string& c) { return std::strtod(r.text(row, c).c_str(), nullptr); };
+          const CsvRow &lo = r.row({{"torque_ratio", "1"}}), &hi = r.row({{"torque_ratio", "1.25"}});
+          EXPECT_GT(cell(lo, "qs_front_slip"), cell(hi, "qs_front_slip"));
+          EXPECT_LT(cell(lo, "qs_rear_slip"), cell(hi, "qs_rear_slip"));
+          ASSERT_EQ(cell(lo, "dyn_run"), 1.0);
+          EXPECT_EQ(cell(lo, "dyn_steady"), 1.0);
+          EXPECT_LT(std::abs(cell(lo, "dyn_drawbar_N")), 0.01 * 1424.7);  // 1 % of the RCP's weight (L1584)
+          EXPECT_NEAR(cell(lo, "dyn_slip"), cell(lo, "qs_slip"), 0.02);
         }}},
       {"radius_sweep",
        {{"kc_factors=1", "kphi_factors=1", "radii=0.16,0.24"},

@@ -111,7 +111,7 @@ TEST(RcpDesignOptimum, BestSetReproducesTheObjectiveInRoverSimQuasiStatic) {
 }
 
 TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
-  for (const std::string& bad : {std::string("objective=min_energy"), std::string("objective=fastest"),
+  for (const std::string& bad : {std::string("objective=fastest"),
                                  std::string("variables=no_such_parameter"),
                                  std::string("variables=payload_x_m:-2:0.3")}) {
     const fs::path dir = scratch("rcp_design_optimum_bad");
@@ -120,8 +120,60 @@ TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
                        nullptr, &err);
     EXPECT_EQ(rc, 2) << bad;
     EXPECT_FALSE(fs::exists(dir / "results.csv")) << bad;
-    if (bad == "objective=min_energy") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;
+    if (bad == "objective=fastest") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;  // lists the objectives
   }
 }
 
 }  // namespace
+
+namespace {
+// Energy per metre recomputed here from the quasi-static result fields
+// (sum of motor torque x wheel rate over the body speed), not through the
+// study's helper.
+double shaftEnergyPerMetre(const quasistatic::QuasiStaticResult& r) {
+  double P = 0.0;
+  for (const auto& w : r.wheels) P += w.motor_torque_Nm * w.omega_rad_s;
+  return P / r.body_speed_m_s;
+}
+}  // namespace
+
+// min_energy: the best design's energy_J_per_m is the shaft power over the
+// speed of the quasi-static state at that design, and no worse than the
+// default design's.
+TEST(RcpDesignOptimum, MinEnergyIsTheShaftEnergyOfTheBestDesign) {
+  const fs::path dir = scratch("rcp_design_optimum_energy");
+  const nlohmann::json best = runStudy(dir, {"objective=min_energy", "variables=payload_x_m:-0.3:0.2", "screen_points=6",
+                                             "local_evals=15", "verify_duration=0"});
+  const double x = best.at("design").at("payload_x_m").get<double>();
+  const auto d = description::readRoverDescription(kSource + "/data/rovers/rcp.toml");
+  quasistatic::QuasiStaticScenario s;
+  s.slope_deg = 10.0;
+  s.gravity = d.scenario.gravity;
+  s.soil = terra::loadSoil(kSource + "/data/soils/A.toml");
+  const auto r = quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"payload_x_m", x}}), s);
+  const double E = best.at("energy_J_per_m").get<double>();
+  EXPECT_NEAR(E, shaftEnergyPerMetre(r), 1e-9 * E);
+  EXPECT_LE(E, best.at("default_energy_J_per_m").get<double>());
+  // At least the work against gravity per metre on the slope.
+  EXPECT_GT(E, r.weight_N * std::sin(10.0 * 3.14159265358979323846 / 180.0));
+}
+
+// torque_ratio (the study's variable): the best design's wheel torques are
+// in the ratio alpha from axle to axle, the state it describes has zero
+// drawbar pull, and best.set leaves it out (no description parameter).
+TEST(RcpDesignOptimum, TorqueRatioIsAVariableOfTheTorqueSplitDrive) {
+  const fs::path dir = scratch("rcp_design_optimum_torque_ratio");
+  const nlohmann::json best =
+      runStudy(dir, {"objective=min_energy", "variables=torque_ratio:1:2,bogie_torque_Nm:50:70", "slope_deg=5",
+                     "screen_points=4", "local_evals=10", "verify_duration=0"});
+  const double alpha = best.at("design").at("torque_ratio").get<double>();
+  EXPECT_GE(alpha, 1.0);
+  EXPECT_LE(alpha, 2.0);
+  const auto& drive = best.at("drive");
+  EXPECT_EQ(drive.at("kind"), "torque_split");
+  const auto T = drive.at("wheel_torques_Nm").get<std::vector<double>>();
+  ASSERT_EQ(T.size(), 6u);
+  EXPECT_NEAR(T[1] / T[0], alpha, 1e-9);  // middle / front
+  EXPECT_NEAR(T[4] / T[1], alpha, 1e-9);  // rear / middle
+  EXPECT_EQ(readFile(dir / "best.set").find("torque_ratio"), std::string::npos);
+}
