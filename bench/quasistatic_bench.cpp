@@ -12,6 +12,7 @@
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/rovers/quasistatic/ClimbableSlope.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
@@ -39,8 +40,29 @@ static void BM_QuasiStaticRCP(benchmark::State& state) {
     benchmark::DoNotOptimize(r.rover_slip);
   }
   state.counters["newton_iterations"] = iterations;
+  // Design evaluations per second of the quasi-static model (issue 16 item 6:
+  // one min_nfd / min_slip / min_energy evaluation of rcp_design_optimum).
+  state.counters["evaluations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_QuasiStaticRCP)->Unit(benchmark::kMillisecond);
+
+// One max_slope evaluation of rcp_design_optimum: the quasi-static slope
+// bisection to 0.01 deg (about 15 solves).
+static void BM_QuasiStaticMaxSlopeRCP(benchmark::State& state) {
+  const RoverDescription& d = rcp();
+  quasistatic::QuasiStaticScenario s;
+  s.gravity = d.scenario.gravity;
+  s.soil = terra::loadSoil(d.scenario.soil);
+  int solves = 0;
+  for (auto _ : state) {
+    const auto c = quasistatic::maxClimbableSlopeQuasiStatic(d, s);
+    solves = c.solves;
+    benchmark::DoNotOptimize(c.slope_deg);
+  }
+  state.counters["solves"] = solves;
+  state.counters["evaluations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_QuasiStaticMaxSlopeRCP)->Unit(benchmark::kMillisecond);
 
 // The dynamic run to steady state (4 s simulated), for the ratio.
 static void BM_DynamicRCPToSteadyState(benchmark::State& state) {
@@ -60,6 +82,9 @@ static void BM_DynamicRCPToSteadyState(benchmark::State& state) {
     if (!r.steady.reached) state.SkipWithError("steady state not reached");
     benchmark::DoNotOptimize(r.steady.rover_slip);
   }
+  // Dynamic design evaluations per second (one run to steady state: the
+  // dynamic local phase's min_* evaluation, the verification run).
+  state.counters["evaluations_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_DynamicRCPToSteadyState)->Unit(benchmark::kMillisecond)->Iterations(3);
 

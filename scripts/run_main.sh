@@ -68,8 +68,15 @@ study actuator_design 2>/dev/null | sed "s/^/   /"
 section "The RCP in 3-D on soft soil (Sections 4.5-4.6): slip vs NFD, max slope vs NFD, design optimum"
 study nfd_slope_slip --quiet
 study max_slope_vs_nfd --quiet
-study rcp_design_optimum --quiet
+study rcp_design_optimum --quiet --set dynamic_slope_tolerance_deg=0.6
 echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
+# Issue 16: the Chapter 3 one-variable studies on the RCP (3 models, trend agreement), fast grids.
+study rcp_com_sweep --quiet --set values=-0.525,-0.2,0,0.1 --set dynamic_points=2
+study rcp_radius_sweep --quiet --set values=0.16,0.2,0.25,0.3 --set dynamic_points=2
+study rcp_alpha_sweep --quiet --set values=1,1.26,1.587,2 --set dynamic_points=2
+for s in rcp_com_sweep rcp_radius_sweep rcp_alpha_sweep; do
+  echo "   $s: $(awk -F, 'NR > 1 && $5 != "" { n++; if ($7 == 1) a++ } END { printf "%d of %d trend pairs with the expected sign", a, n }' "$OUT/$s/trend_agreement.csv")"
+done
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
@@ -77,7 +84,7 @@ section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # scripts/update_chapter4_table.sh results README.md puts it into the README.
 "$BIN/chapter4_table" "$OUT" > "$OUT/chapter4_table.md.tmp" && mv "$OUT/chapter4_table.md.tmp" "$OUT/chapter4_table.md"
 echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows); the soft-soil RCP rows:"
-grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
+grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd|rcp_design_optimum)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
 
 section "Browsable report"
 "$BIN/studies" report "$OUT" | sed 's/^/   /'

@@ -53,7 +53,9 @@
 #include "rover/rovers/quasistatic/ClimbableSlope.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/studies/Study.hpp"
+#include "rover/studies/ThesisComparison.hpp"
 #include "rover/studies/chapter4/RcpModels.hpp"
+#include "rover/studies/chapter4/RoverRuns.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
 using namespace rover;
@@ -164,6 +166,9 @@ Problem load(const study::Parameters& p) {
   pr.scenario.gravity = pr.base.scenario.gravity;
   pr.scenario.soil = terra::loadSoil(pr.soil_file);
   pr.torque_speed = p.number("torque_speed_m_s");
+  if (pr.torque_ratio >= 0 && p.integer("dynamic_local_evals") > 0)
+    throw InputError("parameter 'dynamic_local_evals': the dynamic local phase is for the description's drive; "
+                     "with torque_ratio each dynamic evaluation would need the quasi-static torques first (not offered)");
   if (pr.torque_ratio >= 0 && pr.objective == "max_dbp")
     throw InputError("parameter 'objective': max_dbp is not offered with the variable torque_ratio (the torque-split "
                      "steady state has zero drawbar pull by construction)");
@@ -280,6 +285,79 @@ std::string numberText(double v) {
   return b;
 }
 
+// One dynamic run of design d on `slope_deg` as rover_sim runs it (the
+// verification's settings: Azimi damping 600 N s/m for the start-up when the
+// soil gives none, corrector tolerance 1e-12); body_velocity NaN: free.
+description::SimulationResult runDynamic(const Problem& pr, const description::RoverDescription& d, double slope_deg,
+                                         double body_velocity, double duration) {
+  description::BuildOptions o;
+  o.gravity = pr.scenario.gravity;
+  o.soil = pr.scenario.soil;
+  if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
+  o.terrain.kind = description::TerrainSpec::Kind::Slope;
+  o.terrain.slope_deg = slope_deg;
+  o.body_velocity = body_velocity;
+  description::SimulationOptions so;
+  so.duration = duration;
+  so.integrator.absolute_tolerance = 1e-12;
+  return description::simulateRover(d, description::buildRoverModel(d, o), so);
+}
+
+// The steepest slope design d climbs dynamically (bisection of rover_sim
+// runs, slip limit 0.9, L982; bracket 6-19.5 deg, two probes per round).
+ch4::SlopeLimit dynamicMaxSlope(const Problem& pr, const description::RoverDescription& d, double duration,
+                                double tolerance_deg) {
+  ch4::SlopeSearch search;
+  search.tolerance_deg = tolerance_deg;
+  ch4::RoverRunOptions ro;
+  ro.duration_s = duration;
+  terra::Soil soil = pr.scenario.soil;
+  if (!(soil.c_z > 0.0)) soil.c_z = 600.0;
+  return ch4::maxClimbableSlope(d, soil, search, ro);
+}
+
+// The objective of design x in the dynamic model (description drive):
+// max_slope by the dynamic bisection of chapter4::maxClimbableSlope (slip
+// limit 0.9, L982), the others from one run on the objective's slope.
+struct DynamicEvaluation {
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  bool steady = false;
+  double slip = std::numeric_limits<double>::quiet_NaN(), nfd = std::numeric_limits<double>::quiet_NaN();
+  double min_normal_N = std::numeric_limits<double>::quiet_NaN(), energy = std::numeric_limits<double>::quiet_NaN();
+  int runs = 0;
+};
+DynamicEvaluation evaluateDynamic(const Problem& pr, const std::vector<double>& x, double duration,
+                                  double slope_tolerance_deg) {
+  const description::RoverDescription d = designOf(pr, x);
+  DynamicEvaluation e;
+  if (pr.objective == "max_slope") {
+    const ch4::SlopeLimit lim = dynamicMaxSlope(pr, d, duration, slope_tolerance_deg);
+    e.objective = lim.max_slope_deg;
+    e.steady = lim.bracketed;
+    e.slip = lim.slip_lo;
+    e.runs = static_cast<int>(lim.runs.size());
+    return e;
+  }
+  const double V = pr.objective == "max_dbp" ? 0.4 * rimSpeed(d) : std::numeric_limits<double>::quiet_NaN();
+  const description::SimulationResult sim = runDynamic(pr, d, pr.scenario.slope_deg, V, duration);
+  const auto& st = sim.steady;
+  e.runs = 1;
+  e.steady = st.reached;
+  e.slip = st.rover_slip;
+  e.nfd = st.nfd_sample;
+  e.min_normal_N = std::numeric_limits<double>::infinity();
+  for (const auto& w : st.wheels) e.min_normal_N = std::min(e.min_normal_N, w.normal);
+  try {
+    e.energy = ch4::dynamicEnergyPerMetre(d, st);
+  } catch (const Error&) {
+  }
+  e.objective = pr.objective == "min_nfd"    ? st.nfd_sample
+                : pr.objective == "min_slip" ? st.rover_slip
+                : pr.objective == "max_dbp"  ? st.drawbar_pull
+                                             : e.energy;
+  return e;
+}
+
 struct RcpDesignOptimum : study::Study {
   study::StudyInfo info() const override {
     return {"rcp_design_optimum",
@@ -314,6 +392,22 @@ struct RcpDesignOptimum : study::Study {
                 "dynamic verification of the best design (simulateRover, as rover_sim) over this long; 0: none")
         .atLeast(0)
         .atMost(60);
+    p.addInteger("dynamic_local_evals", 0, "-",
+                 "dynamic local phase: BOBYQA on the dynamic model (simulateRover; max_slope: a dynamic slope "
+                 "bisection per evaluation) from the best dynamic_starts quasi-static designs, this many dynamic "
+                 "evaluations in all; 0: none")
+        .atLeast(0)
+        .atMost(1000);
+    p.addInteger("dynamic_starts", 2, "-", "dynamic local phase: quasi-static designs it starts from").atLeast(1).atMost(10);
+    p.addNumber("dynamic_slope_tolerance_deg", 0.2, "deg",
+                "max_slope: bracket width of the dynamic slope bisections (dynamic phase, verification)")
+        .above(0)
+        .atMost(2);
+    p.addInteger("verify_max_slope", 1, "-",
+                 "max_slope: 1 = also find the best design's (and the thesis design's) max slope by dynamic "
+                 "bisection and write thesis_comparison.csv (RCP); 0: no")
+        .atLeast(0)
+        .atMost(1);
     p.addNumber("local_xtol", 1e-3, "-", "local stop: step below this fraction of each variable's range")
         .above(0)
         .atMost(0.5);
@@ -489,6 +583,103 @@ void RcpDesignOptimum::report(study::Report& r) const {
   Evaluation be;
   std::string be_error;
   objectiveOf(best_x, be, be_error);
+
+  // Dynamic local phase (issue 16 item 4): BOBYQA on the dynamic model from
+  // the best few distinct quasi-static designs (5 % of a range apart at
+  // least), a small budget; history.csv rows say model = dynamic.
+  const double verify_s = r.params().number("verify_duration");
+  const double dyn_tol = r.params().number("dynamic_slope_tolerance_deg");
+  const int dyn_budget = static_cast<int>(r.params().integer("dynamic_local_evals"));
+  nlohmann::ordered_json dynamic_local = nullptr;
+  std::vector<double> verify_x = best_x;
+  Evaluation verify_e = be;
+  if (dyn_budget > 0) {
+    const double duration = verify_s > 0.0 ? verify_s : 4.0;
+    std::vector<std::pair<double, std::vector<double>>> cands = {{best_f, best_x}};
+    for (std::size_t k = 0; k < local_x.size(); ++k) cands.emplace_back(minimized(pr, local_obj[k]), local_x[k]);
+    for (const CsvRow& row : t.rows())
+      if (feasibleRow(row)) {
+        std::vector<double> xs;
+        for (std::size_t c : vc) xs.push_back(t.number(row, c));
+        cands.emplace_back(t.number(row, fc), xs);
+      }
+    std::stable_sort(cands.begin(), cands.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    std::vector<std::vector<double>> starts;
+    const auto want = static_cast<std::size_t>(r.params().integer("dynamic_starts"));
+    for (const auto& [fv, xs] : cands) {
+      if (starts.size() >= want) break;
+      bool distinct = true;
+      for (const auto& st : starts) {
+        bool far = false;
+        for (std::size_t k = 0; k < xs.size(); ++k) far = far || std::abs(xs[k] - st[k]) > 0.05 * (pr.hi[k] - pr.lo[k]);
+        distinct = distinct && far;
+      }
+      if (distinct) starts.push_back(xs);
+    }
+    double dyn_best_f = std::numeric_limits<double>::infinity();
+    std::vector<double> dyn_best_x;
+    int dyn_evals = 0, dyn_runs = 0;
+    const auto dyn_t0 = std::chrono::steady_clock::now();
+    auto fdyn = [&](const std::vector<double>& x) {
+      const auto t0 = std::chrono::steady_clock::now();
+      DynamicEvaluation e;
+      std::string error;
+      try {
+        e = evaluateDynamic(pr, x, duration, dyn_tol);
+      } catch (const ComputationError& ex) {
+        error = ex.what();
+      }
+      dyn_runs += e.runs;
+      const bool ok = error.empty() && e.steady && std::isfinite(e.objective);
+      const double v = ok ? minimized(pr, e.objective) : penalty(0.0);
+      ++evals;
+      ++dyn_evals;
+      hist << evals;
+      for (double xi : x) hist << ',' << numberText(xi);
+      for (char& c : error)
+        if (c == ',' || c == '\n' || c == '"') c = ';';
+      if (error.empty() && !e.steady) error = "no dynamic steady state";
+      hist << ',' << (std::isfinite(e.objective) ? numberText(e.objective) : "") << ',' << numberText(v) << ','
+           << (std::isfinite(e.min_normal_N) ? numberText(e.min_normal_N) : "") << ','
+           << (std::isfinite(e.nfd) ? numberText(e.nfd) : "") << ',' << (std::isfinite(e.slip) ? numberText(e.slip) : "")
+           << ',' << (std::isfinite(e.energy) ? numberText(e.energy) : "") << ',' << (ok ? 1 : 0) << ",dynamic,"
+           << numberText(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << ',' << error
+           << '\n';
+      if (v < dyn_best_f) {
+        dyn_best_f = v;
+        dyn_best_x = x;
+      }
+      return v;
+    };
+    nlohmann::ordered_json start_list = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      opt::LocalSearchOptions dlo;
+      dlo.max_evaluations = dyn_budget / static_cast<int>(starts.size()) +
+                            (i == 0 ? dyn_budget % static_cast<int>(starts.size()) : 0);
+      if (dlo.max_evaluations < 1) continue;
+      dlo.x_rel_tolerance = r.params().number("local_xtol");
+      dlo.initial_step = 0.05;  // near the quasi-static optimum: a smaller first step
+      const opt::LocalSearchResult dr = opt::localBoundedSearch(fdyn, starts[i], pr.lo, pr.hi, dlo);
+      nlohmann::ordered_json js = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < pr.names.size(); ++k) js[pr.names[k]] = starts[i][k];
+      start_list.push_back({{"start", js}, {"stop", dr.stop}, {"evaluations", dr.evaluations}});
+    }
+    dynamic_local = {{"model", "dynamic"}, {"starts", start_list}, {"evaluations", dyn_evals}, {"runs", dyn_runs},
+                     {"time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - dyn_t0).count()}};
+    if (dyn_best_f < penalty(0.0)) {
+      nlohmann::ordered_json jd = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < pr.names.size(); ++k) jd[pr.names[k]] = dyn_best_x[k];
+      dynamic_local["design"] = jd;
+      dynamic_local[pr.spec.key] = pr.spec.maximize ? -dyn_best_f : dyn_best_f;
+      verify_x = dyn_best_x;
+      std::string err;
+      objectiveOf(verify_x, verify_e, err);
+      dynamic_local["quasi_static_" + std::string(pr.spec.key)] = err.empty() ? nlohmann::json(verify_e.objective)
+                                                                             : nlohmann::json(nullptr);
+    } else {
+      dynamic_local["design"] = nullptr;  // no start reached a dynamic steady state
+    }
+  }
   writeFileAtomic(r.dir() / "history.csv", hist.str());
 
   // Dynamic verification of the best design: the same description and
@@ -497,17 +688,16 @@ void RcpDesignOptimum::report(study::Report& r) const {
   // max_slope: the run climbs the best design's limiting slope, and its slip
   // is compared (a dynamic max slope would need a bisection of dynamic runs).
   nlohmann::ordered_json verification = nullptr;
-  const double verify_s = r.params().number("verify_duration");
   if (verify_s > 0.0) {
     const description::RoverDescription d =
-        pr.torque_ratio >= 0 ? ch4::torqueDrivenDescription(designOf(pr, best_x), be.wheel_torques_Nm)
-                             : designOf(pr, best_x);
+        pr.torque_ratio >= 0 ? ch4::torqueDrivenDescription(designOf(pr, verify_x), verify_e.wheel_torques_Nm)
+                             : designOf(pr, verify_x);
     description::BuildOptions o;
     o.gravity = pr.scenario.gravity;
     o.soil = pr.scenario.soil;
     if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
     o.terrain.kind = description::TerrainSpec::Kind::Slope;
-    o.terrain.slope_deg = be.slope_deg;
+    o.terrain.slope_deg = verify_e.slope_deg;
     if (pr.objective == "max_dbp") o.body_velocity = 0.4 * rimSpeed(d);
     // Torque split: constant wheel torques (internal torques on the wheels) at
     // the prescribed body speed; the drawbar pull should be ~0.
@@ -516,7 +706,7 @@ void RcpDesignOptimum::report(study::Report& r) const {
     so.duration = verify_s;
     so.integrator.absolute_tolerance = 1e-12;
     const auto t0 = std::chrono::steady_clock::now();
-    verification = {{"model", "dynamic"}, {"duration_s", verify_s}, {"slope_deg", be.slope_deg}};
+    verification = {{"model", "dynamic"}, {"duration_s", verify_s}, {"slope_deg", verify_e.slope_deg}};
     try {
       const description::SimulationResult sim = description::simulateRover(d, description::buildRoverModel(d, o), so);
       const auto& st = sim.steady;
@@ -526,8 +716,8 @@ void RcpDesignOptimum::report(study::Report& r) const {
       verification["drawbar_pull_N"] = std::isfinite(o.body_velocity) ? nlohmann::json(st.drawbar_pull)
                                                                        : nlohmann::json(nullptr);
       if (pr.torque_ratio < 0) verification["energy_J_per_m"] = ch4::dynamicEnergyPerMetre(d, st);
-      verification["quasi_static"] = {{"rover_slip", be.rover_slip}, {"nfd_sample_N", be.nfd_sample_N},
-                                      {"energy_J_per_m", be.energy_J_per_m}, {pr.spec.key, be.objective}};
+      verification["quasi_static"] = {{"rover_slip", verify_e.rover_slip}, {"nfd_sample_N", verify_e.nfd_sample_N},
+                                      {"energy_J_per_m", verify_e.energy_J_per_m}, {pr.spec.key, verify_e.objective}};
       if (pr.objective == "min_nfd") verification[pr.spec.key] = st.nfd_sample;
       else if (pr.objective == "min_slip") verification[pr.spec.key] = st.rover_slip;
       else if (pr.objective == "max_dbp") verification[pr.spec.key] = st.drawbar_pull;
@@ -536,6 +726,69 @@ void RcpDesignOptimum::report(study::Report& r) const {
       verification["error"] = e.what();
     }
     verification["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  // Item 6 of issue 16: the max-slope optimum against the thesis's "CoM
+  // forward + 60 N m" design (14.5 deg, L1070), both by dynamic bisection
+  // (chapter4::maxClimbableSlope) beside the quasi-static numbers; the
+  // thesis design is the movable mass at the front tip (payload_x_m = 0.55,
+  // L1057) with 60 N m on each side bogie.
+  nlohmann::ordered_json slope_check = nullptr;
+  if (pr.objective == "max_slope" && pr.torque_ratio < 0 && r.params().integer("verify_max_slope") == 1) {
+    const double duration = verify_s > 0.0 ? verify_s : 4.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto dyn = [&](const description::RoverDescription& d) -> nlohmann::ordered_json {
+      try {
+        const ch4::SlopeLimit lim = dynamicMaxSlope(pr, d, duration, dyn_tol);
+        return {{"max_slope_deg", lim.max_slope_deg}, {"bracketed", lim.bracketed}, {"lo_deg", lim.lo_deg},
+                {"hi_deg", lim.hi_deg}, {"runs", lim.runs.size()}};
+      } catch (const ComputationError& e) {
+        return {{"max_slope_deg", nullptr}, {"error", e.what()}};
+      }
+    };
+    slope_check = {{"best", dyn(designOf(pr, verify_x))}};
+    slope_check["best"]["quasi_static_max_slope_deg"] = verify_e.objective;
+    std::vector<study::ThesisComparisonRow> rows;
+    auto num = [](const nlohmann::ordered_json& v) {
+      return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+    };
+    std::string where;
+    for (std::size_t k = 0; k < pr.names.size(); ++k)
+      where += (k ? ", " : "") + pr.names[k] + " = " + numberText(verify_x[k]);
+    const bool thesis_rover = pr.base.name == "RCP" && pr.base.parameter("payload_x_m") >= 0 &&
+                              pr.base.parameter("bogie_torque_Nm") >= 0;
+    if (thesis_rover) {
+      const description::RoverDescription td =
+          description::applyDesignParameters(pr.base, {{"payload_x_m", 0.55}, {"bogie_torque_Nm", 60.0}});
+      slope_check["thesis_design"] = dyn(td);
+      double td_qs = std::numeric_limits<double>::quiet_NaN();
+      try {
+        qs::QuasiStaticScenario sc = pr.scenario;
+        td_qs = qs::maxClimbableSlopeQuasiStatic(td, sc, pr.climb).slope_deg;
+      } catch (const ComputationError&) {
+      }
+      slope_check["thesis_design"]["quasi_static_max_slope_deg"] = std::isfinite(td_qs) ? nlohmann::json(td_qs)
+                                                                                        : nlohmann::json(nullptr);
+      const double best_dyn = num(slope_check["best"]["max_slope_deg"]);
+      const double td_dyn = num(slope_check["thesis_design"]["max_slope_deg"]);
+      rows.push_back({"max slope, optimizer best design (quasi-static)", 14.5, verify_e.objective, "deg",
+                      "thesis L1070: CoM forward + 60 N m, 14.5 deg; ours: the optimum over " + where +
+                          " (bounds in best.json)"});
+      rows.push_back({"max slope, optimizer best design (dynamic bisection)", 14.5, best_dyn, "deg",
+                      "thesis L1070; ours: chapter4::maxClimbableSlope of the same design (slip limit 0.9, bracket "
+                      "width " + numberText(dyn_tol) + " deg)"});
+      rows.push_back({"max slope, thesis design CoM forward + 60 N m (quasi-static)", 14.5, td_qs, "deg",
+                      "thesis L1070; ours: payload_x_m = 0.55 (front tip, L1057), bogie_torque_Nm = 60"});
+      rows.push_back({"max slope, thesis design CoM forward + 60 N m (dynamic bisection)", 14.5, td_dyn, "deg",
+                      "thesis L1070; ours: the same design, dynamic bisection"});
+      if (std::isfinite(best_dyn) && std::isfinite(td_dyn))
+        rows.push_back(study::trendRow("the optimizer's design climbs at least the thesis design's slope (dynamic)",
+                                       best_dyn >= td_dyn - dyn_tol,
+                                       "dynamic max slope of the optimum >= the thesis design's (within the bracket "
+                                       "width); thesis L1070: the optimized design climbs steeper than the default"));
+      study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
+    }
+    slope_check["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
   // best.json and best.set.
@@ -578,6 +831,8 @@ void RcpDesignOptimum::report(study::Report& r) const {
   j["local"] = {{"evaluations", evals}, {"stop", best.stop}, {"time_s", local_time},
                 {"evaluations_per_s", local_time > 0 ? evals / local_time : 0.0}};
   j["dynamic_verification"] = verification;
+  j["dynamic_local"] = dynamic_local;
+  j["dynamic_max_slope"] = slope_check;
   writeFileAtomic(r.dir() / "best.json", j.dump(2) + "\n");
   std::string set;
   // torque_ratio is the study's variable, not a description parameter: it

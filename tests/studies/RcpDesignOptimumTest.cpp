@@ -5,12 +5,14 @@
 // `rover_sim --quasi-static`; refused inputs exit 2 and write nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ChildProcess.hpp"
+#include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
@@ -176,4 +178,64 @@ TEST(RcpDesignOptimum, TorqueRatioIsAVariableOfTheTorqueSplitDrive) {
   EXPECT_NEAR(T[1] / T[0], alpha, 1e-9);  // middle / front
   EXPECT_NEAR(T[4] / T[1], alpha, 1e-9);  // rear / middle
   EXPECT_EQ(readFile(dir / "best.set").find("torque_ratio"), std::string::npos);
+}
+
+// Dynamic local phase (issue 16 item 4): history.csv names the model of each
+// evaluation (the quasi-static screening's local phase, then the dynamic
+// BOBYQA from the quasi-static optimum); the dynamic best is the smallest
+// dynamic row and no worse than the dynamic value at its start (BOBYQA
+// evaluates the start first); the verification run is of that design.
+TEST(RcpDesignOptimum, DynamicLocalPhaseRowsNameTheirModel) {
+  const fs::path dir = scratch("rcp_design_optimum_dynamic_local");
+  const nlohmann::json best =
+      runStudy(dir, {"objective=min_slip", "variables=payload_x_m:-0.3:0.2,bogie_torque_Nm:10:20", "screen_points=4",
+                     "local_evals=8", "dynamic_local_evals=3", "dynamic_starts=1"});
+  const CsvTable h = CsvTable::read(dir / "history.csv");
+  const std::size_t model = h.column("model"), slip = h.column("slip");
+  std::vector<double> dyn;
+  int qs = 0;
+  for (const CsvRow& row : h.rows()) {
+    if (row.fields[model] == "dynamic") dyn.push_back(h.number(row, slip));
+    else if (row.fields[model] == "quasi_static") ++qs;
+    else ADD_FAILURE() << "model " << row.fields[model];
+  }
+  ASSERT_EQ(dyn.size(), 3u);
+  EXPECT_GE(qs, 1);
+  const auto& dl = best.at("dynamic_local");
+  EXPECT_EQ(dl.at("evaluations").get<int>(), 3);
+  const double dyn_best = dl.at("slip").get<double>();
+  // history.csv has 10 significant digits.
+  EXPECT_NEAR(dyn_best, *std::min_element(dyn.begin(), dyn.end()), 1e-9);
+  EXPECT_LE(dyn_best, dyn.front() + 1e-9);
+  // The start is the quasi-static optimum, where the two models agree.
+  EXPECT_NEAR(dyn.front(), best.at("slip").get<double>(), 2e-2 * best.at("slip").get<double>());
+  EXPECT_DOUBLE_EQ(best.at("dynamic_verification").at("rover_slip").get<double>(), dyn_best);
+}
+
+// Item 6: with max_slope the best design's and the thesis design's max
+// slopes are also found by dynamic bisection; thesis_comparison.csv holds
+// them beside the thesis's 14.5 deg (L1070), the quasi-static row equals
+// best.json, and each dynamic value lies in its final bracket.
+TEST(RcpDesignOptimum, MaxSlopeIsCheckedDynamicallyAgainstTheThesisDesign) {
+  const fs::path dir = scratch("rcp_design_optimum_slope_check");
+  const nlohmann::json best = runStudy(dir, {"objective=max_slope", "variables=bogie_torque_Nm:40:80", "screen_points=2",
+                                             "local_evals=3", "verify_duration=0", "dynamic_slope_tolerance_deg=1.5"});
+  const CsvTable t = CsvTable::read(dir / "thesis_comparison.csv");
+  const std::size_t item = t.column("item"), ours = t.column("our_value"), thesis = t.column("thesis_value");
+  int rows = 0;
+  for (const CsvRow& row : t.rows()) {
+    const std::string& name = row.fields[item];
+    if (name.rfind("max slope", 0) != 0) continue;
+    ++rows;
+    EXPECT_DOUBLE_EQ(t.number(row, thesis), 14.5) << name;
+    if (name == "max slope, optimizer best design (quasi-static)")
+      EXPECT_DOUBLE_EQ(t.number(row, ours), best.at("max_slope_deg").get<double>());
+  }
+  EXPECT_EQ(rows, 4);
+  for (const char* which : {"best", "thesis_design"}) {
+    const auto& d = best.at("dynamic_max_slope").at(which);
+    ASSERT_TRUE(d.at("max_slope_deg").is_number()) << d.dump();
+    EXPECT_GE(d.at("max_slope_deg").get<double>(), d.at("lo_deg").get<double>() - 1e-9);
+    EXPECT_LE(d.at("max_slope_deg").get<double>(), d.at("hi_deg").get<double>() + 1e-9);
+  }
 }

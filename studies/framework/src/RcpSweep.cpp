@@ -295,9 +295,13 @@ void reportRcpSweep(Report& r, const RcpSweepSpec& spec) {
   csv << "pair,indicator,quantity,points,spearman,expected_sign,sign_agrees,note\n";
   for (const RcpTrendPair& tp : rcpTrendPairs()) {
     std::vector<double> a, b;
-    const std::size_t ca = t.column(tp.indicator), cb = t.column(tp.quantity);
+    const std::size_t ca = t.column(tp.indicator), cb = t.column(tp.quantity), cds = t.column("dyn_steady");
+    // A dynamic value counts only where the run reached its steady state (the
+    // last window of a rover sliding back is no steady value).
+    const bool uses_dyn = tp.indicator.rfind("dyn_", 0) == 0 || tp.quantity.rfind("dyn_", 0) == 0;
     for (const CsvRow& row : t.rows()) {
       if (row.fields[status] != "ok") continue;
+      if (uses_dyn && !(cell(row, cds) == 1.0)) continue;
       const double va = cell(row, ca), vb = cell(row, cb);
       if (std::isfinite(va) && std::isfinite(vb)) {
         a.push_back(va);
