@@ -9,7 +9,7 @@
 // (RcpSweep.hpp). Choices where the thesis is silent: the bogie torque of the
 // thesis's slope design, 60 N m (L1070): at the passive calibrated RCP the
 // light front and rear wheels spin out under any split on 5 deg; slope 5 deg;
-// alpha 0.5-3 on a log grid.
+// alpha 0.79-3 (below 1 no split climbs: the front wheels spin out, which the first value shows).
 #include "rover/studies/Study.hpp"
 #include "rover/studies/chapter4/RcpSweep.hpp"
 
@@ -19,7 +19,7 @@ namespace ch4 = rover::study::chapter4;
 namespace {
 const ch4::RcpSweepSpec kSpec{"torque_ratio",
                               "Torque ratio alpha = T_(a+1)/T_a, front to rear [-]",
-                              {0.5, 0.63, 0.794, 1.0, 1.26, 1.587, 2.0, 2.52, 3.0},
+                              {0.794, 1.0, 1.12, 1.26, 1.41, 1.587, 1.78, 2.0, 2.52, 3.0},
                               5.0,
                               {"bogie_torque_Nm=60"},
                               true,
