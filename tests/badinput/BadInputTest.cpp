@@ -142,6 +142,9 @@ const std::vector<StudyParams> kStudies{
     {"nfd_slope_slip", "payload_x", "omega", "soil"},
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
+    {"rcp_alpha_sweep", "slope_deg", "dynamic_duration_s", "soil"},
+    {"rcp_radius_sweep", "slope_deg", "dynamic_duration_s", "rover"},
+    {"rcp_com_sweep", "slope_deg", "dynamic_duration_s", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };
