@@ -146,6 +146,9 @@ const std::vector<StudyParams> kStudies{
     {"bogie_torque_slopes", "torques", "duration", "rover"},
     {"online_actuation", "torques", "duration", "soil"},
     {"dbp_experiments", "exp4_torques", "body_velocity", "soil"},
+    {"rcp_alpha_sweep", "slope_deg", "dynamic_duration_s", "soil"},
+    {"rcp_radius_sweep", "slope_deg", "dynamic_duration_s", "rover"},
+    {"rcp_com_sweep", "slope_deg", "dynamic_duration_s", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };

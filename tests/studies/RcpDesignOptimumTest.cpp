@@ -5,12 +5,14 @@
 // `rover_sim --quasi-static`; refused inputs exit 2 and write nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ChildProcess.hpp"
+#include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
@@ -111,7 +113,7 @@ TEST(RcpDesignOptimum, BestSetReproducesTheObjectiveInRoverSimQuasiStatic) {
 }
 
 TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
-  for (const std::string& bad : {std::string("objective=min_energy"), std::string("objective=fastest"),
+  for (const std::string& bad : {std::string("objective=fastest"),
                                  std::string("variables=no_such_parameter"),
                                  std::string("variables=payload_x_m:-2:0.3")}) {
     const fs::path dir = scratch("rcp_design_optimum_bad");
@@ -120,8 +122,120 @@ TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
                        nullptr, &err);
     EXPECT_EQ(rc, 2) << bad;
     EXPECT_FALSE(fs::exists(dir / "results.csv")) << bad;
-    if (bad == "objective=min_energy") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;
+    if (bad == "objective=fastest") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;  // lists the objectives
   }
 }
 
 }  // namespace
+
+namespace {
+// Energy per metre recomputed here from the quasi-static result fields
+// (sum of motor torque x wheel rate over the body speed), not through the
+// study's helper.
+double shaftEnergyPerMetre(const quasistatic::QuasiStaticResult& r) {
+  double P = 0.0;
+  for (const auto& w : r.wheels) P += w.motor_torque_Nm * w.omega_rad_s;
+  return P / r.body_speed_m_s;
+}
+}  // namespace
+
+// min_energy: the best design's energy_J_per_m is the shaft power over the
+// speed of the quasi-static state at that design, and no worse than the
+// default design's.
+TEST(RcpDesignOptimum, MinEnergyIsTheShaftEnergyOfTheBestDesign) {
+  const fs::path dir = scratch("rcp_design_optimum_energy");
+  const nlohmann::json best = runStudy(dir, {"objective=min_energy", "variables=payload_x_m:-0.3:0.2", "screen_points=6",
+                                             "local_evals=15", "verify_duration=0"});
+  const double x = best.at("design").at("payload_x_m").get<double>();
+  const auto d = description::readRoverDescription(kSource + "/data/rovers/rcp.toml");
+  quasistatic::QuasiStaticScenario s;
+  s.slope_deg = 10.0;
+  s.gravity = d.scenario.gravity;
+  s.soil = terra::loadSoil(kSource + "/data/soils/A.toml");
+  const auto r = quasistatic::solveQuasiStatic(description::applyDesignParameters(d, {{"payload_x_m", x}}), s);
+  const double E = best.at("energy_J_per_m").get<double>();
+  EXPECT_NEAR(E, shaftEnergyPerMetre(r), 1e-9 * E);
+  EXPECT_LE(E, best.at("default_energy_J_per_m").get<double>());
+  // At least the work against gravity per metre on the slope.
+  EXPECT_GT(E, r.weight_N * std::sin(10.0 * 3.14159265358979323846 / 180.0));
+}
+
+// torque_ratio (the study's variable): the best design's wheel torques are
+// in the ratio alpha from axle to axle, the state it describes has zero
+// drawbar pull, and best.set leaves it out (no description parameter).
+TEST(RcpDesignOptimum, TorqueRatioIsAVariableOfTheTorqueSplitDrive) {
+  const fs::path dir = scratch("rcp_design_optimum_torque_ratio");
+  const nlohmann::json best =
+      runStudy(dir, {"objective=min_energy", "variables=torque_ratio:1:2,bogie_torque_Nm:50:70", "slope_deg=5",
+                     "screen_points=4", "local_evals=10", "verify_duration=0"});
+  const double alpha = best.at("design").at("torque_ratio").get<double>();
+  EXPECT_GE(alpha, 1.0);
+  EXPECT_LE(alpha, 2.0);
+  const auto& drive = best.at("drive");
+  EXPECT_EQ(drive.at("kind"), "torque_split");
+  const auto T = drive.at("wheel_torques_Nm").get<std::vector<double>>();
+  ASSERT_EQ(T.size(), 6u);
+  EXPECT_NEAR(T[1] / T[0], alpha, 1e-9);  // middle / front
+  EXPECT_NEAR(T[4] / T[1], alpha, 1e-9);  // rear / middle
+  EXPECT_EQ(readFile(dir / "best.set").find("torque_ratio"), std::string::npos);
+}
+
+// Dynamic local phase (issue 16 item 4): history.csv names the model of each
+// evaluation (the quasi-static screening's local phase, then the dynamic
+// BOBYQA from the quasi-static optimum); the dynamic best is the smallest
+// dynamic row and no worse than the dynamic value at its start (BOBYQA
+// evaluates the start first); the verification run is of that design.
+TEST(RcpDesignOptimum, DynamicLocalPhaseRowsNameTheirModel) {
+  const fs::path dir = scratch("rcp_design_optimum_dynamic_local");
+  const nlohmann::json best =
+      runStudy(dir, {"objective=min_slip", "variables=payload_x_m:-0.3:0.2,bogie_torque_Nm:10:20", "screen_points=4",
+                     "local_evals=8", "dynamic_local_evals=3", "dynamic_starts=1"});
+  const CsvTable h = CsvTable::read(dir / "history.csv");
+  const std::size_t model = h.column("model"), slip = h.column("slip");
+  std::vector<double> dyn;
+  int qs = 0;
+  for (const CsvRow& row : h.rows()) {
+    if (row.fields[model] == "dynamic") dyn.push_back(h.number(row, slip));
+    else if (row.fields[model] == "quasi_static") ++qs;
+    else ADD_FAILURE() << "model " << row.fields[model];
+  }
+  ASSERT_EQ(dyn.size(), 3u);
+  EXPECT_GE(qs, 1);
+  const auto& dl = best.at("dynamic_local");
+  EXPECT_EQ(dl.at("evaluations").get<int>(), 3);
+  const double dyn_best = dl.at("slip").get<double>();
+  // history.csv has 10 significant digits.
+  EXPECT_NEAR(dyn_best, *std::min_element(dyn.begin(), dyn.end()), 1e-9);
+  EXPECT_LE(dyn_best, dyn.front() + 1e-9);
+  // The start is the quasi-static optimum, where the two models agree.
+  EXPECT_NEAR(dyn.front(), best.at("slip").get<double>(), 2e-2 * best.at("slip").get<double>());
+  EXPECT_DOUBLE_EQ(best.at("dynamic_verification").at("rover_slip").get<double>(), dyn_best);
+}
+
+// Item 6: with max_slope the best design's and the thesis design's max
+// slopes are also found by dynamic bisection; thesis_comparison.csv holds
+// them beside the thesis's 14.5 deg (L1070), the quasi-static row equals
+// best.json, and each dynamic value lies in its final bracket.
+TEST(RcpDesignOptimum, MaxSlopeIsCheckedDynamicallyAgainstTheThesisDesign) {
+  const fs::path dir = scratch("rcp_design_optimum_slope_check");
+  const nlohmann::json best = runStudy(dir, {"objective=max_slope", "variables=bogie_torque_Nm:40:80", "screen_points=2",
+                                             "local_evals=3", "verify_duration=0", "dynamic_slope_tolerance_deg=1.5"});
+  const CsvTable t = CsvTable::read(dir / "thesis_comparison.csv");
+  const std::size_t item = t.column("item"), ours = t.column("our_value"), thesis = t.column("thesis_value");
+  int rows = 0;
+  for (const CsvRow& row : t.rows()) {
+    const std::string& name = row.fields[item];
+    if (name.rfind("max slope", 0) != 0) continue;
+    ++rows;
+    EXPECT_DOUBLE_EQ(t.number(row, thesis), 14.5) << name;
+    if (name == "max slope, optimizer best design (quasi-static)")
+      EXPECT_DOUBLE_EQ(t.number(row, ours), best.at("max_slope_deg").get<double>());
+  }
+  EXPECT_EQ(rows, 4);
+  for (const char* which : {"best", "thesis_design"}) {
+    const auto& d = best.at("dynamic_max_slope").at(which);
+    ASSERT_TRUE(d.at("max_slope_deg").is_number()) << d.dump();
+    EXPECT_GE(d.at("max_slope_deg").get<double>(), d.at("lo_deg").get<double>() - 1e-9);
+    EXPECT_LE(d.at("max_slope_deg").get<double>(), d.at("hi_deg").get<double>() + 1e-9);
+  }
+}
