@@ -70,6 +70,12 @@ study nfd_slope_slip --quiet
 study max_slope_vs_nfd --quiet
 study rcp_design_optimum --quiet
 echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
+# Section 4.10 (Figs. 4.35, 4.36) and Section 4.12.2 on the rover (Fig. 4.49a), quasi-static variants (about a
+# second each); the dynamic reference runs: each study at its defaults (README, "Chapter 4 reproduced").
+study kphi_effect --quiet --set model=quasi_static
+study payload_effect --quiet --set model=quasi_static
+study multipass_rover --quiet --set dynamic=0
+echo "   kphi_effect, payload_effect, multipass_rover: quasi-static variants (dynamic: run each at its defaults)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
@@ -77,7 +83,7 @@ section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # scripts/update_chapter4_table.sh results README.md puts it into the README.
 "$BIN/chapter4_table" "$OUT" > "$OUT/chapter4_table.md.tmp" && mv "$OUT/chapter4_table.md.tmp" "$OUT/chapter4_table.md"
 echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows); the soft-soil RCP rows:"
-grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
+grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd|kphi_effect|payload_effect|multipass_rover)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
 
 section "Browsable report"
 "$BIN/studies" report "$OUT" | sed 's/^/   /'

@@ -142,6 +142,9 @@ const std::vector<StudyParams> kStudies{
     {"nfd_slope_slip", "payload_x", "omega", "soil"},
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
+    {"kphi_effect", "payload_x", "omega", "soils", "table4_8_slope1,table4_8_slope2,no_such_file"},
+    {"payload_effect", "payload_x", "omega", "soil"},
+    {"multipass_rover", "payload_x", "omega", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };

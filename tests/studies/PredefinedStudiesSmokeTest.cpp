@@ -276,6 +276,74 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"kphi_effect",
+       {{"soils=table4_8_slope3", "slope_angles=8.7", "payload_x=-0.525,0.3", "bogie_torques=20", "duration=2"},
+        "Section 4.10.1 (Fig. 4.35): on slope 3 (k_phi 820 kN/m^3) the slip rises with the NFD; the normal forces "
+        "carry the weight's component normal to the slope; the quasi-static model agrees with the dynamic run",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 2u);
+          const CsvRow& low = r.row({{"payload_x_m", "-0.525"}});
+          const CsvRow& high = r.row({{"payload_x_m", "0.3"}});
+          EXPECT_GT(r.num(high, "nfd_N"), r.num(low, "nfd_N") + 50.0);
+          EXPECT_GT(r.num(high, "slip"), r.num(low, "slip") + 0.05);
+          for (const CsvRow* x : r.ok()) {
+            EXPECT_EQ(r.num(*x, "k_phi_kN"), 820.0);
+            EXPECT_EQ(r.num(*x, "climbed"), 1.0);
+            const double n = 2.0 * (r.num(*x, "front_N") + r.num(*x, "middle_N") + r.num(*x, "rear_N"));
+            EXPECT_NEAR(n, 1424.7 * std::cos(8.7 * M_PI / 180.0), 0.03 * 1424.7);
+            EXPECT_NEAR(r.num(*x, "qs_slip"), r.num(*x, "slip"), 0.03);
+            EXPECT_NEAR(r.num(*x, "qs_nfd_N"), r.num(*x, "nfd_N"), 0.05 * r.num(*x, "nfd_N"));
+          }
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"payload_effect",
+       {{"payload_masses=22.5,45", "payload_x=0", "bogie_torques=20", "duration=2"},
+        "Section 4.10.2 (Fig. 4.36): at the same payload position the 45 kg payload needs more slip than 22.5 kg; "
+        "the normal forces carry each rover's weight normal to the 7.5 deg slope",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 2u);
+          const CsvRow& light = r.row({{"payload_mass_kg", "22.5"}});
+          const CsvRow& heavy = r.row({{"payload_mass_kg", "45"}});
+          EXPECT_GT(r.num(heavy, "slip"), r.num(light, "slip") + 0.01);
+          EXPECT_GT(r.num(heavy, "qs_slip"), r.num(light, "qs_slip") + 0.01);
+          for (const CsvRow* x : {&light, &heavy}) {
+            const double w = 1424.7 + 9.81 * (r.num(*x, "payload_mass_kg") - 22.5);
+            const double n = 2.0 * (r.num(*x, "front_N") + r.num(*x, "middle_N") + r.num(*x, "rear_N"));
+            EXPECT_NEAR(n, w * std::cos(7.5 * M_PI / 180.0), 0.03 * w);
+            EXPECT_NEAR(r.num(*x, "qs_slip"), r.num(*x, "slip"), 0.03);
+          }
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
+      {"multipass_rover",
+       {{"payload_x=0.55", "bogie_torques=60", "duration=3"},
+        "Section 4.12.2 (Figs. 4.48-4.49a): at 50 % slip the front, middle and rear wheels make passes 1, 2, 3; the "
+        "prescribed-velocity force equals the sum of the wheels' drawbar pulls; at its load each following wheel "
+        "develops more than a first-pass wheel; the quasi-static model and the single-wheel analysis agree with "
+        "the dynamic run",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 1u);
+          const CsvRow& x = *r.ok().front();
+          EXPECT_EQ(r.num(x, "steady"), 1.0);
+          EXPECT_NEAR(r.num(x, "rover_slip"), 0.5, 0.01);
+          EXPECT_EQ(r.num(x, "front_pass"), 1.0);
+          EXPECT_EQ(r.num(x, "middle_pass"), 2.0);
+          EXPECT_EQ(r.num(x, "rear_pass"), 3.0);
+          // Flat ground, horizontal pull: the normal forces carry the weight.
+          const double n = 2.0 * (r.num(x, "front_N") + r.num(x, "middle_N") + r.num(x, "rear_N"));
+          EXPECT_NEAR(n, 1424.7, 0.01 * 1424.7);
+          const double pull = r.num(x, "drawbar_pull_N");
+          EXPECT_GT(pull, 0.0);
+          EXPECT_NEAR(r.num(x, "wheels_dbp_N"), pull, 0.01 * pull);
+          EXPECT_GT(r.num(x, "middle_dbp_N"), r.num(x, "sw_first_pass_at_middle_dbp_N"));
+          EXPECT_GT(r.num(x, "rear_dbp_N"), r.num(x, "sw_first_pass_at_rear_dbp_N"));
+          EXPECT_NEAR(r.num(x, "qs_drawbar_pull_N"), pull, 0.03 * pull);
+          EXPECT_NEAR(r.num(x, "sw_total_dbp_N"), pull, 0.03 * pull);
+          for (const char* a : {"front", "middle", "rear"})
+            EXPECT_NEAR(r.num(x, std::string("qs_") + a + "_N"), r.num(x, std::string(a) + "_N"), 0.03 * 1424.7 / 6)
+                << a;
+          EXPECT_TRUE(fs::exists(dir / "single_wheel_analysis.json"));
+          EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
+        }}},
       {"max_slope_vs_nfd",
        {{"payload_x=0.55", "slope_lo=10", "slope_hi=18", "slope_tolerance=5", "duration=2", "rest_duration=1"},
         "Sections 4.5.2 and 4.6.3: with the middle wheels carrying most (L1204), a bogie torque that moves load "

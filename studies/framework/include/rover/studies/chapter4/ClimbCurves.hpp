@@ -1,0 +1,78 @@
+#pragma once
+/// \file ClimbCurves.hpp
+/// Slip-vs-NFD curves of a 3-D rover climbing a plane slope, for the
+/// Section 4.10 studies (kphi_effect: Table 4.8 / Fig. 4.35; payload_effect:
+/// Fig. 4.36): one climb of a description either with the dynamic model
+/// (chapter4::runRover, rover_sim's settings: the reference, the model the
+/// thesis used) or with the quasi-static model (quasistatic::solveQuasiStatic,
+/// same wheel-soil element, multipass ruts and motors: about 350 times faster,
+/// for dense curves), and where a curve first crosses a slip level.
+///
+/// A climb that fails is a result, not an error: the dynamic rover slides back
+/// (steady slip >= 1) or tips (slip < -1); the quasi-static model has no
+/// steady state ("cannot climb" / "slides back"). Both are reported as
+/// climbed = false with slid_back set for the slide; a quasi-static failure
+/// has no NFD (NaN). Any other ComputationError propagates (the point fails).
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "rover/core/Csv.hpp"
+#include "rover/rovers/description/RoverDescription.hpp"
+#include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/studies/chapter4/RoverRuns.hpp"
+#include "rover/terramechanics/Soil.hpp"
+
+namespace rover::study::chapter4 {
+
+enum class ClimbModel { Dynamic, QuasiStatic };
+
+/// "dynamic" | "quasi_static" (InputError naming `parameter` otherwise).
+ClimbModel parseClimbModel(const std::string& text, const std::string& parameter);
+/// The name parseClimbModel() reads.
+std::string climbModelName(ClimbModel m);
+
+/// Mean normal force per axle (mean of the wheels whose name contains
+/// "front", "middle" or "rear"; NaN for an axle without a wheel).
+struct AxleLoads {
+  double front = std::numeric_limits<double>::quiet_NaN();
+  double middle = std::numeric_limits<double>::quiet_NaN();
+  double rear = std::numeric_limits<double>::quiet_NaN();
+};
+AxleLoads axleMeans(const std::vector<std::string>& wheel_names, const std::vector<double>& values);
+
+struct Climb {
+  double slip = std::numeric_limits<double>::quiet_NaN();          ///< steady rover slip [-]
+  double nfd_sample_N = std::numeric_limits<double>::quiet_NaN();  ///< 1/(p-1) std (THESIS_CH4 A1) [N]
+  bool climbed = false;    ///< steady climb with 0 <= slip < 1
+  bool slid_back = false;  ///< no climb: the rover slides back down (slip >= 1, or no quasi-static steady state)
+  AxleLoads normal;        ///< steady mean normal forces per axle [N]
+  /// Dynamic: slipOscillation() of the run; NaN for the quasi-static model.
+  double slip_oscillation = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Largest swing (max - min) of a loaded wheel's slip (steady mean normal
+/// force at least 5 % of the mean wheel load: an unloaded wheel's slip means
+/// nothing) from the start of the steady window to the end of the run: a
+/// bogie limit cycle that the window means do not show [-].
+double slipOscillation(const description::SimulationResult& run);
+
+/// One uphill climb at `slope_deg` (wheels at the description's motor rates).
+Climb climbDynamic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
+                   const RoverRunOptions& options);
+Climb climbQuasiStatic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg);
+Climb climb(ClimbModel model, const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
+            const RoverRunOptions& options);
+
+/// The NFD at which the curve (points sorted by NFD; NaN points dropped)
+/// first reaches `level`: linear interpolation between the last point below
+/// and the first point at or above it. NaN when no point reaches the level
+/// or the first point already does (no crossing inside the range).
+double firstCrossing(std::vector<double> nfd, std::vector<double> slip, double level);
+
+/// A results.csv number that may be NaN (a failed climb's columns): "nan"
+/// or an empty field read as NaN, anything else as CsvTable::number.
+double numberOrNaN(const CsvTable& table, const CsvRow& row, std::size_t column);
+
+}  // namespace rover::study::chapter4
