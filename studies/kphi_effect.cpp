@@ -26,9 +26,12 @@
 // NFD where our slope-3 and slope-2 curves first reach `high_slip` (90 %,
 // linear interpolation between the points around the crossing; a climb that
 // slid back counts as 100 %) beside 100 N and 225 N; slope 1's largest slip
-// beside 60 %; trend rows: slope 1 stays under 60 %, slip rises with the NFD
-// on slope 3, and the slip's sensitivity to the NFD (least-squares slope of
-// slip vs NFD) grows as k_phi falls (slope 3 > slope 2 > slope 1).
+// beside 60 %; the mean slip of the climbs below 100 N NFD beside 40 %; trend
+// rows: slope 1 stays under 60 %, slip rises with the NFD on slope 3, and the
+// slip's sensitivity to the NFD (least-squares slope of slip vs NFD) grows as
+// k_phi falls (slope 3 > slope 2 > slope 1). Curves, thresholds and trends use
+// the steady climbs only; failed climbs (slid back, tipped, no steady state)
+// are counted in the notes and plotted at slip 1.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -89,6 +92,11 @@ struct KphiEffect : study::Study {
               "primary model: dynamic (time-stepped, as the thesis) | quasi_static (steady state, ~350x faster); "
               "the quasi-static columns qs_* are always written");
     p.addNumber("duration", 4.0, "s", "simulated time of each dynamic climb").atLeast(1).atMost(60);
+    p.addNumber("oscillation_limit", 0.1, "-",
+                "a dynamic climb whose loaded wheels' slip swings by this much or more over the steady window (a "
+                "bogie limit cycle or a tumble; column slip_oscillation) is no steady climb")
+        .above(0)
+        .atMost(10);
     p.addNumber("high_slip", 0.9, "-", "slip level of the thresholds (L1345: 'rising up to 90 %')").above(0).below(1);
     p.addNumber("slope1_limit", 0.6, "-", "slope 1's bound (L1345: 'did not exceed 60 %')").above(0).below(1);
   }
@@ -122,8 +130,9 @@ struct KphiEffect : study::Study {
         opt::Sweep::grid({opt::numbers("bogie_torque_Nm", p.numbers("bogie_torques")),
                           opt::numbers("payload_x_m", p.numbers("payload_x"))}));
     plan.outputs = {"nfd_N",    "slip",     "climbed", "slid_back",  "front_N",     "middle_N", "rear_N",
-                    "k_phi_kN", "slip_oscillation", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
-    plan.evaluate = [d, soil_of, o, model](const opt::Point& x) -> opt::Outputs {
+                    "k_phi_kN", "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
+    const double osc = p.number("oscillation_limit");
+    plan.evaluate = [d, soil_of, o, model, osc](const opt::Point& x) -> opt::Outputs {
       const desc::RoverDescription dx = desc::applyDesignParameters(
           d, {{"payload_x_m", x.number("payload_x_m")}, {"bogie_torque_Nm", x.number("bogie_torque_Nm")}});
       const terra::Soil& soil = soil_of.at(x.text("soil"));
@@ -135,7 +144,7 @@ struct KphiEffect : study::Study {
         qs = ch4::climbQuasiStatic(dx, soil, slope);
       } catch (const ComputationError&) {
       }
-      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o) : qs;
+      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o, osc) : qs;
       return {{"nfd_N", c.nfd_sample_N},
               {"slip", c.slip},
               {"climbed", c.climbed ? 1.0 : 0.0},
@@ -145,6 +154,7 @@ struct KphiEffect : study::Study {
               {"rear_N", c.normal.rear},
               {"k_phi_kN", terra::kPhiToThesisUnits(soil.k_phi)},
               {"slip_oscillation", c.slip_oscillation},
+              {"run_failed", c.run_failed ? 1.0 : 0.0},
               {"qs_nfd_N", qs.nfd_sample_N},
               {"qs_slip", qs.slip},
               {"qs_climbed", qs.climbed ? 1.0 : 0.0},
@@ -260,11 +270,11 @@ struct KphiEffect : study::Study {
         if (c.nfd[j] < 100.0) low.push_back(c.slip[j]);
     if (!low.empty()) {
       const auto [lo, hi] = std::minmax_element(low.begin(), low.end());
-      rows.push_back(study::trendRow("below 100 N NFD the slip stays near 40 % on all three slopes",
-                                     *lo >= 0.3 && *hi <= 0.5,
-                                     std::to_string(low.size()) + " points below 100 N, slip " + formatNumber(*lo) +
-                                         "-" + formatNumber(*hi) + " (near = within 0.1 of 0.4; " + from +
-                                         "); L1345"));
+      double mean = 0.0;
+      for (double v : low) mean += v / static_cast<double>(low.size());
+      rows.push_back({"slip of the steady climbs below 100 N NFD, all three slopes (mean)", 0.4, mean, "1",
+                      "thesis L1345: 'the slip remained near 40 % in the three cases'; " + from + ", " +
+                          std::to_string(low.size()) + " climbs, slip " + formatNumber(*lo) + "-" + formatNumber(*hi)});
     }
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
   }

@@ -93,6 +93,11 @@ struct PayloadEffect : study::Study {
               "primary model: dynamic (time-stepped, as the thesis) | quasi_static (steady state, ~350x faster); "
               "the quasi-static columns qs_* are always written");
     p.addNumber("duration", 4.0, "s", "simulated time of each dynamic climb").atLeast(1).atMost(60);
+    p.addNumber("oscillation_limit", 0.1, "-",
+                "a dynamic climb whose loaded wheels' slip swings by this much or more over the steady window (a "
+                "bogie limit cycle or a tumble; column slip_oscillation) is no steady climb")
+        .above(0)
+        .atMost(10);
     p.addNumber("high_slip", 0.9, "-", "the 45 kg threshold's slip level (L1360: 'a slip close to 90 %')")
         .above(0)
         .below(1);
@@ -118,8 +123,9 @@ struct PayloadEffect : study::Study {
                                    opt::numbers("bogie_torque_Nm", p.numbers("bogie_torques")),
                                    opt::numbers("payload_x_m", p.numbers("payload_x"))});
     plan.outputs = {"nfd_N",    "slip",    "climbed",    "slid_back",   "front_N", "middle_N",
-                    "rear_N",   "slip_oscillation", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
-    plan.evaluate = [d, soil, o, model, slope](const opt::Point& x) -> opt::Outputs {
+                    "rear_N",   "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
+    const double osc = p.number("oscillation_limit");
+    plan.evaluate = [d, soil, o, model, slope, osc](const opt::Point& x) -> opt::Outputs {
       const desc::RoverDescription dx =
           desc::applyDesignParameters(d, {{"payload_mass_kg", x.number("payload_mass_kg")},
                                           {"payload_x_m", x.number("payload_x_m")},
@@ -131,7 +137,7 @@ struct PayloadEffect : study::Study {
         qs = ch4::climbQuasiStatic(dx, soil, slope);
       } catch (const ComputationError&) {
       }
-      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o) : qs;
+      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o, osc) : qs;
       return {{"nfd_N", c.nfd_sample_N},
               {"slip", c.slip},
               {"climbed", c.climbed ? 1.0 : 0.0},
@@ -140,6 +146,7 @@ struct PayloadEffect : study::Study {
               {"middle_N", c.normal.middle},
               {"rear_N", c.normal.rear},
               {"slip_oscillation", c.slip_oscillation},
+              {"run_failed", c.run_failed ? 1.0 : 0.0},
               {"qs_nfd_N", qs.nfd_sample_N},
               {"qs_slip", qs.slip},
               {"qs_climbed", qs.climbed ? 1.0 : 0.0},

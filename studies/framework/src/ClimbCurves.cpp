@@ -52,20 +52,26 @@ double slipOscillation(const SimulationResult& r) {
 }
 
 Climb climbDynamic(const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-                   const RoverRunOptions& options) {
+                   const RoverRunOptions& options, double oscillation_limit) {
   TerrainSpec t;
   t.kind = TerrainSpec::Kind::Slope;
   t.slope_deg = slope_deg;
-  const SimulationResult r = runRover(desc, soil, t, false, options);
   Climb c;
+  SimulationResult r;
+  try {
+    r = runRover(desc, soil, t, false, options);
+  } catch (const ComputationError&) {
+    c.run_failed = true;  // the state stopped being finite: no climb
+    return c;
+  }
   c.slip = r.steady.rover_slip;
   c.nfd_sample_N = r.steady.nfd_sample;
-  c.climbed = r.steady.reached && c.slip >= 0.0 && c.slip < 1.0;
+  c.slip_oscillation = slipOscillation(r);
+  c.climbed = r.steady.reached && c.slip >= 0.0 && c.slip < 1.0 && c.slip_oscillation < oscillation_limit;
   c.slid_back = c.slip >= 1.0;
   std::vector<double> n;
   for (const auto& w : r.steady.wheels) n.push_back(w.normal);
   c.normal = axleMeans(r.wheel_names, n);
-  c.slip_oscillation = slipOscillation(r);
   return c;
 }
 
@@ -101,8 +107,8 @@ Climb climbQuasiStatic(const RoverDescription& desc, const terra::Soil& soil, do
 }
 
 Climb climb(ClimbModel model, const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-            const RoverRunOptions& options) {
-  return model == ClimbModel::Dynamic ? climbDynamic(desc, soil, slope_deg, options)
+            const RoverRunOptions& options, double oscillation_limit) {
+  return model == ClimbModel::Dynamic ? climbDynamic(desc, soil, slope_deg, options, oscillation_limit)
                                       : climbQuasiStatic(desc, soil, slope_deg);
 }
 

@@ -12,7 +12,11 @@
 /// (steady slip >= 1) or tips (slip < -1); the quasi-static model has no
 /// steady state ("cannot climb" / "slides back"). Both are reported as
 /// climbed = false with slid_back set for the slide; a quasi-static failure
-/// has no NFD (NaN). Any other ComputationError propagates (the point fails).
+/// has no NFD (NaN). A dynamic run whose loaded wheels' slip keeps swinging
+/// (slipOscillation() >= the limit: a bogie limit cycle or a tumble) is no
+/// steady climb either, and a dynamic run that stops with a ComputationError
+/// is a failed climb (run_failed). Any other quasi-static ComputationError
+/// (a wheel lifting off, Newton) propagates.
 
 #include <limits>
 #include <string>
@@ -45,7 +49,12 @@ AxleLoads axleMeans(const std::vector<std::string>& wheel_names, const std::vect
 struct Climb {
   double slip = std::numeric_limits<double>::quiet_NaN();          ///< steady rover slip [-]
   double nfd_sample_N = std::numeric_limits<double>::quiet_NaN();  ///< 1/(p-1) std (THESIS_CH4 A1) [N]
-  bool climbed = false;    ///< steady climb with 0 <= slip < 1
+  /// Steady climb: steady state reached, 0 <= slip < 1 and (dynamic) the
+  /// loaded wheels' slip swinging by less than the oscillation limit.
+  bool climbed = false;
+  /// Dynamic: the run stopped with a ComputationError (the state stopped
+  /// being finite while the rover tumbled): a failed climb, slip and NFD NaN.
+  bool run_failed = false;
   bool slid_back = false;  ///< no climb: the rover slides back down (slip >= 1, or no quasi-static steady state)
   AxleLoads normal;        ///< steady mean normal forces per axle [N]
   /// Dynamic: slipOscillation() of the run; NaN for the quasi-static model.
@@ -60,10 +69,10 @@ double slipOscillation(const description::SimulationResult& run);
 
 /// One uphill climb at `slope_deg` (wheels at the description's motor rates).
 Climb climbDynamic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-                   const RoverRunOptions& options);
+                   const RoverRunOptions& options, double oscillation_limit = 0.1);
 Climb climbQuasiStatic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg);
 Climb climb(ClimbModel model, const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-            const RoverRunOptions& options);
+            const RoverRunOptions& options, double oscillation_limit = 0.1);
 
 /// The NFD at which the curve (points sorted by NFD; NaN points dropped)
 /// first reaches `level`: linear interpolation between the last point below
