@@ -215,7 +215,7 @@ struct KphiEffect : study::Study {
     r.plot("slip_vs_nfd", {"RCP on the Table 4.8 slopes, " + formatNumber(r.params().number("payload_mass")) +
                                " kg payload (Fig. 4.35)",
                            "NFD [N]", "Slip [-] (failed climbs at 1)", series, "top left",
-                           {"set yrange [0:1.05]"}});
+                           {"set yrange [0:1.6]"}});
 
     const double level = r.params().number("high_slip"), bound1 = r.params().number("slope1_limit");
     const std::string from = "ours: " + model + " model";

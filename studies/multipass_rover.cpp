@@ -301,7 +301,13 @@ struct MultipassRover : study::Study {
     s.soil = ch4::loadRoverSoil(study::dataFile("soils", r.params().text("soil"), ".toml"), d);
     s.slip = r.params().number("slip");
 
-    // Fig. 4.48a on the rover: each wheel's (F_n, F_D) by pass, with the single-wheel curves.
+    // A dynamic run in steady state without a swinging bogie (the others are
+    // left out of the comparisons, oscillation_limit).
+    const double osc_limit = r.params().number("oscillation_limit");
+    auto settled = [&](const CsvRow& row) {
+      return !dynamic || (num(row, "steady") == 1.0 && num(row, "slip_oscillation") < osc_limit);
+    };
+    // Fig. 4.48a on the rover: each wheel's (F_n, F_D) by pass (settled runs), with the single-wheel curves.
     std::vector<PlotSeries> passes;
     for (int a = 0; a < 3; ++a) {
       PlotSeries pts{"pass " + std::to_string(a + 1) + " (" + kAxles[a] + " wheels), rover " + model, {}, {}, "points"};
@@ -309,7 +315,7 @@ struct MultipassRover : study::Study {
       PlotSeries curve{"pass " + std::to_string(a + 1) + ", single wheel (multipass_optimum test bed)", {}, {},
                        "lines", 2};
       for (const CsvRow& row : t.rows())
-        if (row.fields[st] == "ok") {
+        if (row.fields[st] == "ok" && settled(row)) {
           add(pts, num(row, pre + kAxles[a] + "_N"), num(row, pre + kAxles[a] + "_dbp_N"));
           if (dynamic) add(qsl, num(row, std::string("qs_") + kAxles[a] + "_N"), num(row, std::string("qs_") + kAxles[a] + "_dbp_N"));
         }
@@ -323,7 +329,8 @@ struct MultipassRover : study::Study {
     }
     r.plot("fd_vs_fn_per_pass", {"RCP on soil " + r.params().text("soil") + " at " +
                                      formatNumber(100 * s.slip) + " % slip: drawbar pull per wheel by pass (Fig. 4.48a)",
-                                 "Normal force F_n [N]", "Drawbar pull F_D [N]", passes, "top left", {}});
+                                 "Normal force F_n [N]", "Drawbar pull F_D [N]", passes, "bottom right",
+                                 {"set yrange [0:*]"}});
 
     // The single-wheel optimum (multipass_optimum's analysis for this case).
     double weight = 0.0;
@@ -360,14 +367,13 @@ struct MultipassRover : study::Study {
     // Fig. 4.49a on the rover: total drawbar pull vs NFD over the family.
     PlotSeries dyn{"rover, " + model + " (constraint force)", {}, {}, "points"},
         qsp{"rover, quasi-static", {}, {}, "points"},
-        unsettled{"rover, dynamic, no steady state (left out)", {}, {}, "points"}, swp{"single-wheel analysis at the rover's loads", {}, {}, "points"},
+        unsettled{"rover, dynamic, no steady state or swinging bogie (left out)", {}, {}, "points"}, swp{"single-wheel analysis at the rover's loads", {}, {}, "points"},
         best{"single-wheel optimum (multipass_optimum)", {opt_nfd}, {opt_total}, "points"};
     struct Member {
       double nfd, pull, x, T;
     };
     std::vector<Member> family;
     int unsteady = 0;
-    const double osc_limit = r.params().number("oscillation_limit");
     const CsvRow* def = nullptr;
     for (const CsvRow& row : t.rows()) {
       if (row.fields[st] != "ok") continue;
@@ -377,7 +383,7 @@ struct MultipassRover : study::Study {
       add(swp, n, num(row, "sw_total_dbp_N"));
       // Only steady runs make the family (a run where a wheel keeps lifting
       // off and landing, or a bogie swings, never settles: plotted apart, not compared).
-      if (dynamic && (num(row, "steady") != 1.0 || !(num(row, "slip_oscillation") < osc_limit))) {
+      if (!settled(row)) {
         ++unsteady;
         add(unsettled, n, pull);
         continue;
@@ -391,7 +397,7 @@ struct MultipassRover : study::Study {
     fam.push_back(best);
     r.plot("dbp_vs_nfd", {"RCP drawbar pull at " + formatNumber(100 * s.slip) + " % slip with multipass, soil " +
                               r.params().text("soil") + " (Fig. 4.49a)",
-                          "NFD [N]", "Drawbar pull [N]", fam, "bottom left", {}});
+                          "NFD [N]", "Drawbar pull [N]", fam, "bottom left", {"set yrange [0:*]"}});
     writeFileAtomic(r.dir() / "single_wheel_analysis.json", sw.dump(2) + "\n");
 
     std::vector<study::ThesisComparisonRow> rows;

@@ -203,7 +203,7 @@ struct PayloadEffect : study::Study {
     r.plot("slip_vs_nfd", {"RCP climbing " + formatNumber(r.params().number("slope_deg")) + " deg of soil " +
                                r.params().text("soil") + ", two payloads (Fig. 4.36)",
                            "NFD [N]", "Slip [-] (failed climbs at 1)", series, "top left",
-                           {"set yrange [0:1.05]"}});
+                           {"set yrange [0:1.6]"}});
 
     const auto& masses = r.params().numbers("payload_masses");
     const double light = *std::min_element(masses.begin(), masses.end()),

@@ -277,13 +277,13 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
       {"kphi_effect",
-       {{"soils=table4_8_slope3", "slope_angles=8.7", "payload_x=-0.525,0.3", "bogie_torques=20", "duration=2"},
+       {{"soils=table4_8_slope3", "slope_angles=8.7", "payload_x=-0.3,0.55", "bogie_torques=40", "duration=3"},
         "Section 4.10.1 (Fig. 4.35): on slope 3 (k_phi 820 kN/m^3) the slip rises with the NFD; the normal forces "
         "carry the weight's component normal to the slope; the quasi-static model agrees with the dynamic run",
         [](const Results& r, const fs::path& dir) {
           ASSERT_EQ(r.ok().size(), 2u);
-          const CsvRow& low = r.row({{"payload_x_m", "-0.525"}});
-          const CsvRow& high = r.row({{"payload_x_m", "0.3"}});
+          const CsvRow& low = r.row({{"payload_x_m", "-0.3"}});
+          const CsvRow& high = r.row({{"payload_x_m", "0.55"}});
           EXPECT_GT(r.num(high, "nfd_N"), r.num(low, "nfd_N") + 50.0);
           EXPECT_GT(r.num(high, "slip"), r.num(low, "slip") + 0.05);
           for (const CsvRow* x : r.ok()) {
@@ -297,7 +297,7 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
       {"payload_effect",
-       {{"payload_masses=22.5,45", "payload_x=0", "bogie_torques=20", "duration=2"},
+       {{"payload_masses=22.5,45", "payload_x=0", "bogie_torques=20", "duration=3"},
         "Section 4.10.2 (Fig. 4.36): at the same payload position the 45 kg payload needs more slip than 22.5 kg; "
         "the normal forces carry each rover's weight normal to the 7.5 deg slope",
         [](const Results& r, const fs::path& dir) {
