@@ -82,6 +82,12 @@ study rcp_alpha_sweep --quiet --set values=1,1.26,1.587,2 --set dynamic_points=2
 for s in rcp_com_sweep rcp_radius_sweep rcp_alpha_sweep; do
   echo "   $s: $(awk -F, 'NR > 1 && $5 != "" { n++; if ($7 == 1) a++ } END { printf "%d of %d trend pairs with the expected sign", a, n }' "$OUT/$s/trend_agreement.csv")"
 done
+# Section 4.10 (Figs. 4.35, 4.36) and Section 4.12.2 on the rover (Fig. 4.49a), quasi-static variants (about a
+# second each); the dynamic reference runs: each study at its defaults (README, "Chapter 4 reproduced").
+study kphi_effect --quiet --set model=quasi_static
+study payload_effect --quiet --set model=quasi_static
+study multipass_rover --quiet --set dynamic=0
+echo "   kphi_effect, payload_effect, multipass_rover: quasi-static variants (dynamic: run each at its defaults)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 study step_climbing --quiet
 echo "   step_climbing (Section 4.11, quasi-static, rigid step with the corner pin): $OUT/step_climbing/t_max_vs_tg.png"
@@ -91,7 +97,7 @@ section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # scripts/update_chapter4_table.sh results README.md puts it into the README.
 "$BIN/chapter4_table" "$OUT" > "$OUT/chapter4_table.md.tmp" && mv "$OUT/chapter4_table.md.tmp" "$OUT/chapter4_table.md"
 echo "   $OUT/chapter4_table.md ($(($(wc -l < "$OUT/chapter4_table.md") - 2)) rows); the soft-soil RCP rows:"
-grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd|rcp_design_optimum)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
+grep -E '^\| `(nfd_slope_slip|max_slope_vs_nfd|kphi_effect|payload_effect|multipass_rover|rcp_design_optimum)`' "$OUT/chapter4_table.md" | cut -d'|' -f2-7 | sed 's/^/   /' || true
 
 section "Browsable report"
 "$BIN/studies" report "$OUT" | sed 's/^/   /'

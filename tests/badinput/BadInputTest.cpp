@@ -149,6 +149,9 @@ const std::vector<StudyParams> kStudies{
     {"rcp_alpha_sweep", "slope_deg", "dynamic_duration_s", "soil"},
     {"rcp_radius_sweep", "slope_deg", "dynamic_duration_s", "rover"},
     {"rcp_com_sweep", "slope_deg", "dynamic_duration_s", "soil"},
+    {"kphi_effect", "payload_x", "omega", "soils", "table4_8_slope1,table4_8_slope2,no_such_file"},
+    {"payload_effect", "payload_x", "omega", "soil"},
+    {"multipass_rover", "payload_x", "omega", "soil"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };
