@@ -81,25 +81,12 @@ double rimSpeed(const desc::RoverDescription& d) {
   return sum / n;
 }
 
-// One dynamic drawbar-pull run: RoverRuns.cpp's settings (rover_sim's) plus
-// the prescribed body velocity on flat ground.
+// One dynamic drawbar-pull run: rover_sim's settings (chapter4::runRover)
+// with the body velocity prescribed on flat ground.
 desc::SimulationResult runDrawbar(const desc::RoverDescription& d, const terra::Soil& soil, double V,
-                                  const ch4::RoverRunOptions& o) {
-  desc::BuildOptions bo;
-  bo.gravity = d.scenario.gravity;
-  bo.ground = desc::ContactModel::Soil;
-  bo.soil = soil;
-  bo.body_velocity = V;
-  bo.wheel_options.speed_regularization = 1e-3;
-  const desc::RoverModel model = desc::buildRoverModel(d, bo);
-  desc::SimulationOptions so;
-  so.duration = o.duration_s;
-  so.integrator.step = o.step_s;
-  so.integrator.absolute_tolerance = 1e-12;
-  so.settle_s = o.settle_s;
-  so.settle_step = o.settle_step_s;
-  so.window_s = o.window_s;
-  return desc::simulateRover(d, model, so);
+                                  ch4::RoverRunOptions o) {
+  o.body_velocity = V;
+  return ch4::runRover(d, soil, desc::TerrainSpec{}, false, o);
 }
 
 // Index of the axle (0 front, 1 middle, 2 rear) a wheel name belongs to, -1 if none.
