@@ -74,6 +74,26 @@ nlohmann::ordered_json fitJson(const FitResult& r, const FitOptions& options, co
   out["t_quantile_975"] = r.t975;
   out["covariance"] = r.covariance_ok ? "ceres::Covariance DENSE_SVD scaled by s^2 = 2 cost / (N - rank)"
                                       : "not available";
+  // The matrix itself (SI, rows and columns in the order of "parameter_names"),
+  // for samplers of the confidence region (SoilSampler.hpp); its diagonal is std_error^2.
+  if (r.covariance_ok && r.covariance_si.rows() == static_cast<Eigen::Index>(r.parameters.size())) {
+    json names = json::array(), units = json::array(), rows = json::array();
+    for (const auto& e : r.parameters) {
+      names.push_back(parameterName(e.parameter));
+      units.push_back(parameterUnit(e.parameter));
+    }
+    for (Eigen::Index i = 0; i < r.covariance_si.rows(); ++i) {
+      json row = json::array();
+      for (Eigen::Index j = 0; j < r.covariance_si.cols(); ++j) row.push_back(r.covariance_si(i, j));
+      rows.push_back(row);
+    }
+    out["covariance_matrix"] = {{"parameter_names", names},
+                                {"units", units},
+                                {"note", "SI; entry (i, j) in units[i] * units[j]; phi in rad"},
+                                {"matrix", rows}};
+  } else {
+    out["covariance_matrix"] = nullptr;
+  }
   out["rmse_sinkage_m"] = r.rmse_sinkage ? json(*r.rmse_sinkage) : json(nullptr);
   out["sinkage_weight_N_per_m"] = options.sinkage_weight;
   out["loss"] = {{"type", toString(options.loss.kind)},

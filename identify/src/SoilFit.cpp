@@ -256,6 +256,11 @@ void uncertaintyAtBest(const ExperimentSet& data, const terra::Soil& prior, cons
                         covariance.GetCovarianceBlock(lsq.x.data(), lsq.x.data(), cov.data());
   }
 
+  if (res.covariance_ok) {
+    res.covariance_si.resize(p, p);
+    for (int i = 0; i < p; ++i)
+      for (int j = 0; j < p; ++j) res.covariance_si(i, j) = s2 * param.scale(i) * param.scale(j) * cov[i * p + j];
+  }
   for (int j = 0; j < p; ++j) {
     ParameterEstimate e;
     e.parameter = options.free[j];

@@ -113,4 +113,14 @@ TEST(Identifiability, CeresCovarianceMatchesNormalEquations) {
     // Interval: estimate +- t_{0.975, N-3} se.
     EXPECT_NEAR((*e.ci95)[1] - e.estimate, r.t975 * *e.std_error, 1e-12 * std::abs(e.estimate));
   }
+  // The whole SI matrix (fit.json "covariance_matrix"), off-diagonal terms
+  // included, against the same independent inverse; symmetric.
+  ASSERT_EQ(r.covariance_si.rows(), 3);
+  ASSERT_EQ(r.covariance_si.cols(), 3);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double scale = std::sqrt(C(i, i) * C(j, j));
+      EXPECT_NEAR(r.covariance_si(i, j), C(i, j), 1e-6 * scale) << i << "," << j;
+      EXPECT_EQ(r.covariance_si(i, j), r.covariance_si(j, i));
+    }
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,22 @@ TEST(IdentifySoilTool, FitsTheSyntheticDataSet) {
     EXPECT_GE(p["ci95"][1].get<double>(), truth[k]) << name;
     ++k;
   }
+
+  // The covariance matrix in SI, named rows: its diagonal is std_error^2, it
+  // is symmetric, and its correlation is a correlation (|rho| < 1).
+  const auto& cm = fit["covariance_matrix"];
+  ASSERT_TRUE(cm.is_object());
+  ASSERT_EQ(cm["parameter_names"], nlohmann::json::array({"k_phi", "K"}));
+  ASSERT_EQ(cm["units"], nlohmann::json::array({"N/m^(n+2)", "m"}));
+  ASSERT_EQ(cm["matrix"].size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(cm["matrix"][i].size(), 2u);
+    const double se = fit["parameters"][cm["parameter_names"][i].get<std::string>()]["std_error"].get<double>();
+    EXPECT_NEAR(cm["matrix"][i][i].get<double>(), se * se, 1e-12 * se * se);
+  }
+  const double c01 = cm["matrix"][0][1].get<double>();
+  EXPECT_EQ(c01, cm["matrix"][1][0].get<double>());
+  EXPECT_LT(std::abs(c01), std::sqrt(cm["matrix"][0][0].get<double>() * cm["matrix"][1][1].get<double>()));
 
   const rover::terra::Soil soil = rover::terra::loadSoil(out / "soil.toml");
   EXPECT_EQ(soil.k_phi, fit["parameters"]["k_phi"]["estimate"].get<double>());

@@ -122,6 +122,12 @@ struct FitResult {
   std::vector<std::string> confounded;        ///< names of confounded parameters
   IdentifiabilityReport identifiability;
   bool covariance_ok = false;  ///< ceres::Covariance succeeded
+  /// Covariance of the freed parameters in SI (order of FitOptions::free):
+  /// s^2 S C S with C the scaled parameters' ceres::Covariance and S the
+  /// scales, so its diagonal is std_error^2. Empty (0 x 0) when the
+  /// covariance could not be computed; rows and columns of confounded
+  /// parameters are the pseudo-inverse's (not a confidence statement).
+  Eigen::MatrixXd covariance_si;
 
   int measurement_count = 0;
   int residual_count = 0;      ///< N: rows plus sinkage residuals
