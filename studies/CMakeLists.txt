@@ -52,6 +52,14 @@ foreach(src ${ROVER_EXAMPLE_SOURCES})
   list(APPEND ROVER_ALL_STUDIES ${name})
 endforeach()
 list(APPEND ROVER_ALL_STUDIES ${ROVER_PREDEFINED_STUDIES})
+# Studies that use the soil identification (identify/, Ceres): the object
+# library carries the link to the index and studies_mpi, the executable needs it too.
+foreach(name uncertain_design)
+  if(TARGET study_${name} AND TARGET identify)
+    target_link_libraries(study_${name} PUBLIC identify)
+    target_link_libraries(${name} PRIVATE identify)
+  endif()
+endforeach()
 
 # `studies`: the index of the predefined studies.
 add_executable(studies framework/main/IndexMain.cpp)

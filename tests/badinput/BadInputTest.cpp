@@ -142,6 +142,7 @@ const std::vector<StudyParams> kStudies{
     {"nfd_slope_slip", "payload_x", "omega", "soil"},
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
+    {"uncertain_design", "slope_deg", "slope_tolerance_deg", "rover"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };

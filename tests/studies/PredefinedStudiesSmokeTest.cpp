@@ -276,6 +276,36 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"uncertain_design",
+       {{"samples=4", "candidates=1", "slope_tolerance_deg=0.05"},
+        "Fig. 4.20 under the identified soil's uncertainty (issue 17): on the nominal identified soil the CoM "
+        "forward + 60 N m design climbs steeper than the default (L1070); every sampled soil lies in the fit's "
+        "bounds; the per-sample optimum is at least as good as every design on that soil, so its percentiles "
+        "bound those of the nominal optimum; the probability's standard error is the binomial one",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 5u * 3u);  // (nominal + 4 soils) x (baseline, alternative, 1 candidate)
+          const auto u = nlohmann::json::parse(readFile(dir / "uncertainty.json"));
+          EXPECT_EQ(u.at("samples").get<int>(), 4);
+          EXPECT_GT(u["nominal"]["alternative"].get<double>(), u["nominal"]["baseline"].get<double>());
+          const auto& fit = nlohmann::json::parse(readFile(dir / "fit" / "fit.json"));
+          for (const CsvRow* x : r.ok())
+            for (const char* q : {"k_phi", "K"}) {
+              const auto& b = fit["parameters"][q]["bounds"];
+              EXPECT_GE(r.num(*x, q), b[0].get<double>());
+              EXPECT_LE(r.num(*x, q), b[1].get<double>());
+            }
+          const CsvRow& nominal = r.row({{"soil_sample", "-1"}, {"design", "baseline"}});
+          EXPECT_DOUBLE_EQ(r.num(nominal, "k_phi"), fit["parameters"]["k_phi"]["estimate"].get<double>());
+          for (const char* q : {"p05", "p50", "p95"})
+            EXPECT_GE(u["per_sample_optimum"][q]["value"].get<double>(), u["at_nominal_optimum"][q]["value"].get<double>()) << q;
+          EXPECT_LE(u["alternative_minus_baseline"]["p05"]["value"].get<double>(),
+                    u["alternative_minus_baseline"]["p95"]["value"].get<double>());
+          const auto& p = u["probability_alternative_beats_baseline"];
+          const double pr = p["value"].get<double>();
+          EXPECT_DOUBLE_EQ(pr, p["wins"].get<double>() / 4.0);
+          EXPECT_NEAR(p["std_error"].get<double>(), std::sqrt(std::max(pr * (1 - pr), 0.25 / 4) / 4), 1e-12);
+          EXPECT_TRUE(fs::exists(dir / "distributions.gp"));
+        }}},
       {"max_slope_vs_nfd",
        {{"payload_x=0.55", "slope_lo=10", "slope_hi=18", "slope_tolerance=5", "duration=2", "rest_duration=1"},
         "Sections 4.5.2 and 4.6.3: with the middle wheels carrying most (L1204), a bogie torque that moves load "
