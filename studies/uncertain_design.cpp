@@ -392,7 +392,9 @@ void UncertainDesign::report(study::Report& r) const {
     if (row.fields[st] != "ok") continue;
     const auto i = static_cast<Eigen::Index>(t.number(row, sc) + 1.0);
     const auto j = static_cast<Eigen::Index>(design_index.at(row.fields[dc]));
-    Y(i, j) = row.fields[oc].empty() ? NAN : t.number(row, oc);
+    // A design without a steady state has "nan" in its row (an ok point: an infeasible design, not a failure).
+    const std::string& f = row.fields[oc];
+    Y(i, j) = f.empty() || f.find("nan") != std::string::npos ? NAN : t.number(row, oc);
   }
   const bool maxi = s.spec.maximize;
   // "a better than b" in the question's sense; a failed design is worse than any other.
