@@ -72,6 +72,12 @@ study rcp_design_optimum --quiet
 echo "   rcp_design_optimum: $(grep -o '"max_slope_deg": [0-9.]*' "$OUT/rcp_design_optimum/best.json" | head -1) (quasi-static; thesis CoM forward + 60 N m: 14.5 deg)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 
+section "Beyond the thesis (issue 17): the multipass optimum as a design; Fig. 4.20 under the identified soil's uncertainty"
+study multipass_realized 2>/dev/null | grep -v "points (" | sed "s/^/   /" || true
+# The soils of the fit above (its covariance matrix), 16 of them, the two Fig. 4.20 designs only.
+study uncertain_design --set fit="$OUT/identify_soil" --set samples=16 --set candidates=0 2>/dev/null |
+  grep -v "points (" | sed "s/^/   /" || true
+
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # The main job leaves the source tree alone: the table goes to the results;
 # scripts/update_chapter4_table.sh results README.md puts it into the README.

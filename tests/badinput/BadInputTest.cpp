@@ -143,6 +143,7 @@ const std::vector<StudyParams> kStudies{
     {"max_slope_vs_nfd", "payload_x", "omega", "soil"},
     {"rcp_design_optimum", "slope_deg", "slope_tolerance_deg", "soil"},
     {"uncertain_design", "slope_deg", "slope_tolerance_deg", "rover"},
+    {"multipass_realized", "total_load", "total_load", "rover"},
     {"example_sinkage", "slip", "", "soils"},
     {"example_quadrature", "sleep_ms", "", ""},
 };

@@ -276,6 +276,31 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"multipass_realized",
+       {{"soils=A", "slips=0.6", "starts=1", "evaluations=40", "dynamic_duration=2"},
+        "Section 4.12 (Table 4.13) made a design (issue 17): the multipass optimum loads the rear wheels most; "
+        "the least squares from the default design ends closer to it than the default (its start), and either "
+        "reaches it within the tolerance or names what binds; moving the payload forward loads the front wheels, "
+        "which the default design leaves almost unloaded at 60 % slip, in the quasi-static and the dynamic run",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 1u);
+          const CsvRow& x = *r.ok().front();
+          EXPECT_LT(r.num(x, "target_Fn1_N"), r.num(x, "target_Fn2_N"));
+          EXPECT_LT(r.num(x, "target_Fn2_N"), r.num(x, "target_Fn3_N"));
+          EXPECT_NEAR(2.0 * (r.num(x, "target_Fn1_N") + r.num(x, "target_Fn2_N") + r.num(x, "target_Fn3_N")), 1424.7,
+                      1e-6 * 1424.7);
+          EXPECT_LT(r.num(x, "residual_rms_N"), r.num(x, "default_residual_rms_N"));
+          if (r.num(x, "reachable") == 1.0) {
+            EXPECT_LT(r.num(x, "residual_rms_N"), 1.0);
+          } else {
+            EXPECT_GT(r.num(x, "binds_payload_x_m") + r.num(x, "binds_payload_mass_kg") + r.num(x, "binds_bogie_torque_Nm") +
+                          r.num(x, "binds_liftoff"),
+                      0.0);
+          }
+          EXPECT_GT(r.num(x, "reached_Fn1_N"), r.num(x, "default_Fn1_N") + 50.0);
+          EXPECT_GT(r.num(x, "dynamic_reached_Fn1_N"), r.num(x, "dynamic_default_Fn1_N") + 50.0);
+          EXPECT_TRUE(fs::exists(dir / "realized.json"));
+        }}},
       {"uncertain_design",
        {{"samples=4", "candidates=1", "slope_tolerance_deg=0.05"},
         "Fig. 4.20 under the identified soil's uncertainty (issue 17): on the nominal identified soil the CoM "
