@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -286,5 +287,44 @@ TEST(IdentifySoilTool, DataSetIsReproducibleFromItsHeader) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty() && line[0] != '#') ++rows;
   EXPECT_EQ(rows, 16);  // header + 15
+  fs::remove_all(work);
+}
+
+// sample_soils on identify_soil's output: exit 0, N soil files every tool
+// reads, values inside the fit's bounds and equal to samples.csv, the same
+// seed gives byte-identical files; a fit.json without the covariance matrix
+// is bad input (exit 2, one line, nothing written).
+TEST(IdentifySoilTool, SampleSoilsWritesReproducibleSoilFiles) {
+  const fs::path work = scratch("sample_soils");
+  const fs::path fit = work / "fit";
+  ASSERT_EQ(run("identify_soil", "--csv '" + kDataSet + "' --prior data/soils/B.toml --fit k_phi,K --quiet --out '" +
+                                     fit.string() + "'", work).status, 0);
+  for (const char* d : {"a", "b"}) {
+    const ToolRun r = run("sample_soils", "--fit '" + fit.string() + "' --samples 5 --seed 9 --quiet --out '" +
+                                              (work / d).string() + "'", work);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const auto j = nlohmann::json::parse(rover::readTextFile(fit / "fit.json"));
+  for (int k = 0; k < 5; ++k) {
+    const std::string name = "sample_000" + std::to_string(k) + ".toml";
+    EXPECT_EQ(rover::readTextFile(work / "a" / name), rover::readTextFile(work / "b" / name)) << name;
+    const rover::terra::Soil s = rover::terra::loadSoil(work / "a" / name);
+    const auto& kb = j["parameters"]["k_phi"]["bounds"];
+    EXPECT_GE(s.k_phi, kb[0].get<double>());
+    EXPECT_LE(s.k_phi, kb[1].get<double>());
+    EXPECT_NE(s.k_phi, j["parameters"]["k_phi"]["estimate"].get<double>());
+    // Within 5 standard errors of the estimate (N = 5 points of a Latin hypercube: at most ~1.3 sd out).
+    EXPECT_NEAR(s.K, j["parameters"]["K"]["estimate"].get<double>(), 5 * j["parameters"]["K"]["std_error"].get<double>());
+  }
+  EXPECT_EQ(rover::readTextFile(work / "a" / "samples.csv"), rover::readTextFile(work / "b" / "samples.csv"));
+  // An old fit.json (no matrix): exit 2, one line naming the field, no output directory.
+  fs::create_directories(work / "old");
+  fs::copy_file(fit / "soil.toml", work / "old" / "soil.toml");
+  rover::writeFileAtomic(work / "old" / "fit.json", R"({"confounded": [], "covariance_matrix": null})");
+  const ToolRun bad = run("sample_soils", "--fit '" + (work / "old").string() + "' --out '" + (work / "c").string() + "'", work);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("covariance_matrix"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(work / "c"));
   fs::remove_all(work);
 }

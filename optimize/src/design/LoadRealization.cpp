@@ -208,9 +208,14 @@ Realization realizeLoads(const desc::RoverDescription& base, const terra::Soil& 
       if (!at_lo && !at_hi) continue;
       std::vector<double> inside = best_x;
       inside[k] = at_hi ? hi[k] - 10 * step : lo[k] + 10 * step;
+      // What the bound is, for the RCP's parameters (README: rcp.toml's ranges).
+      const std::string what = r.names[k] == "bogie_torque_Nm"   ? " (the bogie actuator's torque limit)"
+                               : r.names[k] == "payload_x_m"     ? " (the payload's range on the body)"
+                               : r.names[k] == "payload_mass_kg" ? " (the payload mass limit)"
+                                                                 : "";
       if (f(inside) > best_f)
         r.binding.push_back(r.names[k] + " at " + (at_hi ? "upper" : "lower") + " bound " +
-                            formatNumber(at_hi ? hi[k] : lo[k]));
+                            formatNumber(at_hi ? hi[k] : lo[k]) + what);
     }
     const desc::RoverDescription d = desc::applyDesignParameters(base, assign(r.names, best_x));
     for (std::size_t k = 0; k < r.reached.normal_N.size(); ++k)
