@@ -4,7 +4,7 @@
 // the dynamic run of that design and of the default one.
 //
 //   realize_loads --rover data/rovers/rcp.toml --soil data/soils/B.toml --slip 0.5
-//                 --target 181.5,259.1,271.8 [--variables payload_x_m,payload_mass_kg,bogie_torque_Nm]
+//                 --target 181.5,259.1,271.8 | --target-file LOADS.csv [--variables payload_x_m,payload_mass_kg,bogie_torque_Nm]
 //                 [--starts 4] [--seed 1] [--tolerance 1] [--dynamic-duration 4]
 //
 // --target: one load per axle (front first, per wheel of the axle: the rows
@@ -49,7 +49,12 @@ int main(int argc, char** argv) {
     app.add_option("--rover", rover_file, "rover description (data/rovers/*.toml)")->required();
     app.add_option("--soil", soil_file, "soil file (data/soils/*.toml)")->required();
     app.add_option("--slip", o.slip, "operating slip of the target [-], in [0, 1)")->required();
-    app.add_option("--target", target_text, "loads per axle (front first) or per wheel [N], comma-separated")->required();
+    std::string target_file;
+    auto* target_opt =
+        app.add_option("--target", target_text, "loads per axle (front first) or per wheel [N], comma-separated");
+    app.add_option("--target-file", target_file,
+                   "optimize_loads output (wheel,normal_load_N,... rows in axle order, front first) as the target")
+        ->excludes(target_opt);
     app.add_option("--variables", variables_text, "design parameters, comma-separated, each name or name:min:max");
     app.add_option("--starts", o.starts, "least-squares starts (default design + Latin hypercube), 1-100 (default 4)");
     app.add_option("--seed", o.seed, "seed of the starts (default 1)");
@@ -61,7 +66,15 @@ int main(int argc, char** argv) {
     checkRange("--dynamic-duration", duration, 0.0, 60.0, "s");
     if (o.starts < 1 || o.starts > 100) throw InputError("--starts: must be in [1, 100]");
     std::vector<double> target;
-    {
+    if (!target_file.empty()) {
+      const CsvTable t = CsvTable::read(target_file);
+      const std::size_t c = t.column("normal_load_N");
+      for (const CsvRow& row : t.rows()) target.push_back(t.number(row, c));
+      if (target.empty()) throw InputError(target_file + ": no rows");
+      for (double v : target) checkRange("--target-file", v, 0.1, 1e5, "N");
+    } else if (target_text.empty()) {
+      throw InputError("--target or --target-file: one of them is required");
+    } else {
       std::stringstream s(target_text);
       for (std::string item; std::getline(s, item, ',');) {
         char* end = nullptr;

@@ -4,7 +4,15 @@
 // and targets are read off the description.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/LoadRealization.hpp"
@@ -93,4 +101,36 @@ TEST(LoadRealization, UnreachableSplitNamesTheBindingBounds) {
   // Moving load forward: the reached front axle carries more than the default's.
   ASSERT_TRUE(r.at_default.steady) << r.at_default.error;
   EXPECT_GT(r.reached.axle_normal_N[0], r.at_default.axle_normal_N[0]);
+}
+
+// The realize_loads tool on optimize_loads's answer for the thesis's soil-B
+// polynomials: exit 0 with the target read back from the file and a reached
+// split printed; a target of the wrong length is bad input (exit 2, one line,
+// nothing on stdout).
+TEST(LoadRealization, ToolReadsOptimizeLoadsOutput) {
+  const std::string bin = ROVER_BIN_DIR, src = ROVER_SOURCE_DIR;
+  const std::string dir = testing::TempDir() + "realize_loads_tool_" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
+  ASSERT_EQ(std::system(("cd '" + src + "' && '" + bin + "/optimize_loads' --curves data/curves/thesis_soilB_slip50.csv " +
+                         "--total-load 1424.7 > '" + dir + "/loads.csv'").c_str()),
+            0);
+  auto runTool = [&](const std::string& args, std::string& out, std::string& err) {
+    const int raw = std::system(("cd '" + src + "' && '" + bin + "/realize_loads' " + args + " > '" + dir + "/out' 2> '" +
+                                 dir + "/err'").c_str());
+    std::ifstream o(dir + "/out"), e(dir + "/err");
+    out.assign(std::istreambuf_iterator<char>(o), {});
+    err.assign(std::istreambuf_iterator<char>(e), {});
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  };
+  std::string out, err;
+  const std::string common = "--rover data/rovers/rcp.toml --soil data/soils/B.toml --slip 0.5 --dynamic-duration 0 --starts 1 ";
+  ASSERT_EQ(runTool(common + "--target-file '" + dir + "/loads.csv'", out, err), 0) << err;
+  EXPECT_NE(out.find("target:           184 / 257.7 / 270.7 N"), std::string::npos) << out;  // KKT of the printed polynomials
+  EXPECT_NE(out.find("reached per axle:"), std::string::npos) << out;
+  EXPECT_NE(out.find("--set payload_x_m="), std::string::npos) << out;
+  EXPECT_EQ(runTool(common + "--target 100,200", out, err), 2);
+  EXPECT_TRUE(out.empty()) << out;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("target"), std::string::npos) << err;
+  std::system(("rm -rf '" + dir + "'").c_str());
 }
