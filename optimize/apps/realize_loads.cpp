@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
     out << "residual rms " << formatNumber(r.reached.residual_rms_N) << " N (default "
         << (r.at_default.steady ? formatNumber(r.at_default.residual_rms_N) + " N" : "-") << "): " << (r.reachable ? "reached" : "NOT reached") << "\n";
     for (const auto& b : r.binding) out << "binding: " << b << "\n";
+    if (!r.reachable && r.binding.empty())
+      out << "binding: none at a bound (the search stopped short: more --starts, or the variables cannot span the split)\n";
     for (std::size_t k = 0; k < r.names.size(); ++k) out << "--set " << r.names[k] << "=" << formatNumber(r.design[k]) << "\n";
     out << "quasi-static drawbar pull: design " << formatNumber(r.reached.drawbar_pull_N) << " N";
     if (r.at_default.steady)

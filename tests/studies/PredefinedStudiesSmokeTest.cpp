@@ -277,7 +277,7 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
       {"multipass_realized",
-       {{"soils=A", "slips=0.6", "starts=1", "evaluations=40", "dynamic_duration=2"},
+       {{"soils=A", "slips=0.6", "starts=1", "evaluations=150", "dynamic_duration=2"},
         "Section 4.12 (Table 4.13) made a design (issue 17): the multipass optimum loads the rear wheels most; "
         "the least squares from the default design ends closer to it than the default (its start), and either "
         "reaches it within the tolerance or names what binds; moving the payload forward loads the front wheels, "

@@ -220,7 +220,9 @@ Realization realizeLoads(const desc::RoverDescription& base, const terra::Soil& 
     const desc::RoverDescription d = desc::applyDesignParameters(base, assign(r.names, best_x));
     for (std::size_t k = 0; k < r.reached.normal_N.size(); ++k)
       if (r.reached.normal_N[k] < o.liftoff_margin_N) r.binding.push_back("lift-off of " + d.wheels[k].name);
-    if (r.binding.empty()) r.binding.push_back("none at a bound: the design parameters cannot span the split (too few)");
+    // Nothing at a bound: either the search stopped short (evaluation budget)
+    // or the parameters cannot span the split; the caller tells them apart
+    // with more evaluations. Not a constraint: `binding` stays empty.
   }
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

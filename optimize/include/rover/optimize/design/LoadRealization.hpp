@@ -25,7 +25,9 @@
 /// below `tolerance_N`. Otherwise a design parameter at a bound whose
 /// objective rises when it moves back inside binds (the KKT sign test, by a
 /// step of 1e-3 of its range), and a wheel within `liftoff_margin_N` of zero
-/// load binds as lift-off; the result names them.
+/// load binds as lift-off; the result names them. Not reached with nothing
+/// binding means the search stopped short (raise the evaluation budget) or
+/// the parameters cannot span the split.
 
 #include <cstdint>
 #include <string>
