@@ -287,6 +287,25 @@ std::vector<Case> allCases() {
   add("identify_soil", "out_name_too_long", with(kIdentify, "--out", "{dir}/" + long_name), "--out");
   add("identify_soil", "out_unwritable", with(kIdentify, "--out", "/proc/rover_badinput/fit"), "--out");
 
+  // ---- realize_loads, sample_soils (issue 17) -------------------------------------
+  {
+    const std::vector<std::string> kRealize{"--rover", "{data}/rovers/rcp.toml", "--soil", "{data}/soils/A.toml",
+                                            "--slip", "0.6", "--target", "152.7,270.3,289.4", "--dynamic-duration", "0"};
+    for (const std::string v : {"nan", "inf", "1.5", "-0.1"})
+      add("realize_loads", "slip_" + label(v), with(kRealize, "--slip", v), "--slip");
+    for (const std::string v : {"100,nan", "1e308,1,1", "100,200", "100,,200", "-5,1,1"})
+      add("realize_loads", "target_" + label(v), with(kRealize, "--target", v), "target");
+    add("realize_loads", "rover_missing", with(kRealize, "--rover", "{dir}/none.toml"), "none.toml");
+    add("realize_loads", "variable_unknown", plus(kRealize, {"--variables", "no_such_parameter"}), "no_such_parameter");
+    add("realize_loads", "variable_bounds", plus(kRealize, {"--variables", "bogie_torque_Nm:-500:0"}), "bogie_torque_Nm");
+    const std::vector<std::string> kSample{"--fit", "{dir}/fit", "--out", "{dir}/out"};
+    add("sample_soils", "fit_missing", kSample, "fit");
+    add("sample_soils", "samples_0", plus(kSample, {"--samples", "0"}), "--samples");
+    add("sample_soils", "covariance_scale_nan", plus(kSample, {"--covariance-scale", "nan"}), "--covariance-scale");
+    add("sample_soils", "out_under_a_file", {"--fit", "{dir}/fit", "--out", "{dir}/afile/out"}, "--out",
+        {file("afile", "x")});
+  }
+
   // ---- make_synthetic_experiments ----------------------------------------------
   for (const auto& [flag, values] : std::vector<std::pair<std::string, std::vector<std::string>>>{
            {"--radius", {"inf", "nan", "1e308", "1e-300", "-1"}},
