@@ -92,6 +92,12 @@ echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/
 study step_climbing --quiet
 echo "   step_climbing (Section 4.11, quasi-static, rigid step with the corner pin): $OUT/step_climbing/t_max_vs_tg.png"
 
+section "Beyond the thesis (issue 17): the multipass optimum as a design; Fig. 4.20 under the identified soil's uncertainty"
+study multipass_realized 2>/dev/null | grep -v "points (" | sed "s/^/   /" || true
+# The soils of the fit above (its covariance matrix), 16 of them, the two Fig. 4.20 designs only.
+study uncertain_design --set fit="$OUT/identify_soil" --set samples=16 --set candidates=0 2>/dev/null |
+  grep -v "points (" | sed "s/^/   /" || true
+
 section "Chapter 4 reproduced: every thesis_comparison.csv in one table"
 # The main job leaves the source tree alone: the table goes to the results;
 # scripts/update_chapter4_table.sh results README.md puts it into the README.

@@ -403,6 +403,62 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "single_wheel_analysis.json"));
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
+      {"multipass_realized",
+       {{"soils=A", "slips=0.6", "starts=1", "evaluations=150", "dynamic_duration=2"},
+        "Section 4.12 (Table 4.13) made a design (issue 17): the multipass optimum loads the rear wheels most; "
+        "the least squares from the default design ends closer to it than the default (its start), and either "
+        "reaches it within the tolerance or names what binds; moving the payload forward loads the front wheels, "
+        "which the default design leaves almost unloaded at 60 % slip, in the quasi-static and the dynamic run",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 1u);
+          const CsvRow& x = *r.ok().front();
+          EXPECT_LT(r.num(x, "target_Fn1_N"), r.num(x, "target_Fn2_N"));
+          EXPECT_LT(r.num(x, "target_Fn2_N"), r.num(x, "target_Fn3_N"));
+          EXPECT_NEAR(2.0 * (r.num(x, "target_Fn1_N") + r.num(x, "target_Fn2_N") + r.num(x, "target_Fn3_N")), 1424.7,
+                      1e-6 * 1424.7);
+          EXPECT_LT(r.num(x, "residual_rms_N"), r.num(x, "default_residual_rms_N"));
+          if (r.num(x, "reachable") == 1.0) {
+            EXPECT_LT(r.num(x, "residual_rms_N"), 1.0);
+          } else {
+            EXPECT_GT(r.num(x, "binds_payload_x_m") + r.num(x, "binds_payload_mass_kg") + r.num(x, "binds_bogie_torque_Nm") +
+                          r.num(x, "binds_liftoff"),
+                      0.0);
+          }
+          EXPECT_GT(r.num(x, "reached_Fn1_N"), r.num(x, "default_Fn1_N") + 50.0);
+          EXPECT_GT(r.num(x, "dynamic_reached_Fn1_N"), r.num(x, "dynamic_default_Fn1_N") + 50.0);
+          EXPECT_TRUE(fs::exists(dir / "realized.json"));
+        }}},
+      {"uncertain_design",
+       {{"samples=4", "candidates=1", "slope_tolerance_deg=0.05"},
+        "Fig. 4.20 under the identified soil's uncertainty (issue 17): on the nominal identified soil the CoM "
+        "forward + 60 N m design climbs steeper than the default (L1070); every sampled soil lies in the fit's "
+        "bounds; the per-sample optimum is at least as good as every design on that soil, so its percentiles "
+        "bound those of the nominal optimum; the probability's standard error is the binomial one",
+        [](const Results& r, const fs::path& dir) {
+          ASSERT_EQ(r.ok().size(), 5u * 3u);  // (nominal + 4 soils) x (baseline, alternative, 1 candidate)
+          const auto u = nlohmann::json::parse(readFile(dir / "uncertainty.json"));
+          EXPECT_EQ(u.at("samples").get<int>(), 4);
+          EXPECT_GT(u["nominal"]["alternative"].get<double>(), u["nominal"]["baseline"].get<double>());
+          const auto& fit = nlohmann::json::parse(readFile(dir / "fit" / "fit.json"));
+          for (const CsvRow* x : r.ok())
+            for (const char* q : {"k_phi", "K"}) {
+              const auto& b = fit["parameters"][q]["bounds"];
+              EXPECT_GE(r.num(*x, q), b[0].get<double>());
+              EXPECT_LE(r.num(*x, q), b[1].get<double>());
+            }
+          const CsvRow& nominal = r.row({{"soil_sample", "-1"}, {"design", "baseline"}});
+          EXPECT_DOUBLE_EQ(r.num(nominal, "k_phi"), fit["parameters"]["k_phi"]["estimate"].get<double>());
+          for (const char* q : {"p05", "p50", "p95"})
+            EXPECT_GE(u["per_sample_optimum"][q]["value"].get<double>(), u["at_nominal_optimum"][q]["value"].get<double>()) << q;
+          EXPECT_LE(u["alternative_minus_baseline"]["p05"]["value"].get<double>(),
+                    u["alternative_minus_baseline"]["p95"]["value"].get<double>());
+          const auto& p = u["probability_alternative_beats_baseline"];
+          const double pr = p["value"].get<double>();
+          EXPECT_DOUBLE_EQ(pr, p["wins"].get<double>() / 4.0);
+          EXPECT_NEAR(p["std_error"].get<double>(), std::sqrt(std::max(pr * (1 - pr), 0.25 / 4) / 4), 1e-12);
+          EXPECT_TRUE(fs::exists(dir / "distributions.gp"));
+>>>>>>> uq
+        }}},
       {"max_slope_vs_nfd",
        {{"payload_x=0.55", "slope_lo=10", "slope_hi=18", "slope_tolerance=5", "duration=2", "rest_duration=1"},
         "Sections 4.5.2 and 4.6.3: with the middle wheels carrying most (L1204), a bogie torque that moves load "
