@@ -457,7 +457,6 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_DOUBLE_EQ(pr, p["wins"].get<double>() / 4.0);
           EXPECT_NEAR(p["std_error"].get<double>(), std::sqrt(std::max(pr * (1 - pr), 0.25 / 4) / 4), 1e-12);
           EXPECT_TRUE(fs::exists(dir / "distributions.gp"));
->>>>>>> uq
         }}},
       {"max_slope_vs_nfd",
        {{"payload_x=0.55", "slope_lo=10", "slope_hi=18", "slope_tolerance=5", "duration=2", "rest_duration=1"},
