@@ -45,6 +45,7 @@
 #include "rover/optimize/loads/MultipassAnalysis.hpp"
 #include "rover/optimize/loads/QuasiStaticCurve.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/studies/Study.hpp"
@@ -65,20 +66,6 @@ const char* kAxles[3] = {"front", "middle", "rear"};
 double thesisPolynomial(int pass, double Fn) {
   static const double c1[3] = {0.21549, 0.25236, 0.25884}, c0[3] = {1.73338, 2.28688, 2.42841};
   return -0.00025 * Fn * Fn + c1[pass - 1] * Fn + c0[pass - 1];
-}
-
-// Mean rim speed omega r of the wheel motors (the no-slip speed of the rover slip).
-double rimSpeed(const desc::RoverDescription& d) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& w : d.wheels)
-    for (const auto& m : d.motors)
-      if (m.joint == w.joint) {
-        sum += std::abs(m.omega * m.shape.value(1e30)) * w.radius;
-        ++n;
-      }
-  if (n == 0) throw InputError("rover '" + d.name + "' has no wheel motor: no rim speed to slip against");
-  return sum / n;
 }
 
 // One dynamic drawbar-pull run: rover_sim's settings (chapter4::runRover)
@@ -160,7 +147,7 @@ struct MultipassRover : study::Study {
     const desc::RoverDescription d = desc::applyDesignParameters(desc::readRoverDescription(rover_file),
                                                                  {{"wheel_omega_rad_s", p.number("omega")}});
     const terra::Soil soil = ch4::loadRoverSoil(soil_file, d);
-    const double V = (1.0 - p.number("slip")) * rimSpeed(d);
+    const double V = (1.0 - p.number("slip")) * desc::meanRimSpeed(d);
     const bool dynamic = p.integer("dynamic") == 1;
     ch4::RoverRunOptions o;
     o.duration_s = p.number("duration");

@@ -47,6 +47,7 @@
 #include "rover/core/Error.hpp"
 #include "rover/optimize/design/BoundedSearch.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
@@ -190,21 +191,6 @@ struct Evaluation {
   bool feasible() const { return min_normal_N > 0.0 && torque_margin_Nm >= 0.0; }
 };
 
-// Mean rim speed omega r of the wheels' motors at the end of their time
-// shapes (the 100 % no-slip speed of rover_sim's slip definition).
-double rimSpeed(const description::RoverDescription& d) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& w : d.wheels)
-    for (const auto& m : d.motors)
-      if (m.joint == w.joint) {
-        sum += std::abs(m.omega * m.shape.value(1e30)) * w.radius;
-        ++n;
-      }
-  if (n == 0) throw InputError("objective max_dbp: the rover has no wheel motor (no rim speed to slip against)");
-  return sum / n;
-}
-
 // The description of design x (torque_ratio is not one of its parameters).
 description::RoverDescription designOf(const Problem& pr, const std::vector<double>& x) {
   description::Assignments a;
@@ -247,7 +233,7 @@ Evaluation evaluate(const Problem& pr, const std::vector<double>& x) {
     e.slope_deg = c.slope_deg;
     e.solves = c.solves;
   } else {
-    if (pr.objective == "max_dbp") s.body_velocity = 0.4 * rimSpeed(d);  // 60 % slip
+    if (pr.objective == "max_dbp") s.body_velocity = 0.4 * description::meanRimSpeed(d);  // 60 % slip
     r = qs::solveQuasiStatic(d, s);
     e.slope_deg = s.slope_deg;
     e.solves = 1;
@@ -338,7 +324,7 @@ DynamicEvaluation evaluateDynamic(const Problem& pr, const std::vector<double>& 
     e.runs = static_cast<int>(lim.runs.size());
     return e;
   }
-  const double V = pr.objective == "max_dbp" ? 0.4 * rimSpeed(d) : std::numeric_limits<double>::quiet_NaN();
+  const double V = pr.objective == "max_dbp" ? 0.4 * description::meanRimSpeed(d) : std::numeric_limits<double>::quiet_NaN();
   const description::SimulationResult sim = runDynamic(pr, d, pr.scenario.slope_deg, V, duration);
   const auto& st = sim.steady;
   e.runs = 1;
@@ -698,7 +684,7 @@ void RcpDesignOptimum::report(study::Report& r) const {
     if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
     o.terrain.kind = description::TerrainSpec::Kind::Slope;
     o.terrain.slope_deg = verify_e.slope_deg;
-    if (pr.objective == "max_dbp") o.body_velocity = 0.4 * rimSpeed(d);
+    if (pr.objective == "max_dbp") o.body_velocity = 0.4 * description::meanRimSpeed(d);
     // Torque split: constant wheel torques (internal torques on the wheels) at
     // the prescribed body speed; the drawbar pull should be ~0.
     if (pr.torque_ratio >= 0) o.body_velocity = pr.torque_speed;

@@ -215,7 +215,7 @@ void writeSampleSoils(const std::filesystem::path& dir, const SoilSamples& s, co
                       const SamplerOptions& options) {
   std::filesystem::create_directories(dir);
   for (std::size_t k = 0; k < s.soils.size(); ++k) {
-    char name[32];
+    char name[48];  // "sample_" + up to 20 digits + ".toml"
     std::snprintf(name, sizeof name, "sample_%04zu.toml", k);
     std::ostringstream c;
     c << "Sample " << k << " of " << s.soils.size() << " from the confidence region of " << u.source

@@ -395,5 +395,5 @@ TEST(ReaderFuzz, SweepJournal) {
     const std::string after = slurp(base);
     if (!after.empty() && after.back() != '\n' && after.size() >= preamble.size()) return "partial line left";
     return "";
-  });
+  }, generate);
 }

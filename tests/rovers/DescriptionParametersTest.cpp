@@ -7,6 +7,7 @@
 
 #include "DescriptionTestSupport.hpp"
 #include "rover/rovers/description/DesignParameters.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 
 using namespace rover;
 using namespace rover::description;
@@ -143,4 +144,18 @@ TEST(DesignParameters, BadTargetsAreRejectedAtReadTime) {
   EXPECT_NE(field("joints.j_fl.x").find("wheel joint"), std::string::npos);
   EXPECT_NE(field("motors.m_fl.k").find("lock motor"), std::string::npos);
   EXPECT_NE(field("payloads.p").find("section.element.field"), std::string::npos);
+}
+
+// The no-slip speed the drawbar-pull studies slip against: omega r of the
+// RCP's six 0.4 rad/s lock motors on 0.175 m wheels (Section 4.9: 0.027 m/s
+// is then 1 - 0.027 / 0.07 = 61 % slip); it follows the rate and the radius
+// parameters, and a rover without wheel motors has none.
+TEST(DesignParameters, MeanRimSpeedIsOmegaTimesRadius) {
+  const RoverDescription d = rcp();
+  EXPECT_NEAR(meanRimSpeed(d), 0.4 * 0.175, 1e-15);
+  EXPECT_NEAR(meanRimSpeed(applyDesignParameters(d, {{"wheel_omega_rad_s", -0.8}, {"wheel_radius_m", 0.2}})),
+              0.8 * 0.2, 1e-15);
+  RoverDescription none = d;
+  none.motors.clear();
+  EXPECT_THROW(meanRimSpeed(none), InputError);
 }

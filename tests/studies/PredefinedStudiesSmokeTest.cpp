@@ -194,7 +194,9 @@ const std::map<std::string, SmokeCase>& smokeCases() {
             if (rho.empty()) continue;
             EXPECT_GE(std::stod(rho), -1.0);
             EXPECT_LE(std::stod(rho), 1.0);
-            if (row.fields[ta.column("pair")] == "NFD: observative vs quasi-static") EXPECT_DOUBLE_EQ(std::stod(rho), 1.0);
+            if (row.fields[ta.column("pair")] == "NFD: observative vs quasi-static") {
+              EXPECT_DOUBLE_EQ(std::stod(rho), 1.0);
+            }
           }
         }}},
       {"rcp_radius_sweep",

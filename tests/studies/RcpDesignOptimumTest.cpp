@@ -122,7 +122,9 @@ TEST(RcpDesignOptimum, RefusedInputsExitTwoAndWriteNothing) {
                        nullptr, &err);
     EXPECT_EQ(rc, 2) << bad;
     EXPECT_FALSE(fs::exists(dir / "results.csv")) << bad;
-    if (bad == "objective=fastest") EXPECT_NE(err.find("min_energy"), std::string::npos) << err;  // lists the objectives
+    if (bad == "objective=fastest") {
+      EXPECT_NE(err.find("min_energy"), std::string::npos) << err;  // lists the objectives
+    }
   }
 }
 
@@ -228,8 +230,9 @@ TEST(RcpDesignOptimum, MaxSlopeIsCheckedDynamicallyAgainstTheThesisDesign) {
     if (name.rfind("max slope", 0) != 0) continue;
     ++rows;
     EXPECT_DOUBLE_EQ(t.number(row, thesis), 14.5) << name;
-    if (name == "max slope, optimizer best design (quasi-static)")
+    if (name == "max slope, optimizer best design (quasi-static)") {
       EXPECT_DOUBLE_EQ(t.number(row, ours), best.at("max_slope_deg").get<double>());
+    }
   }
   EXPECT_EQ(rows, 4);
   for (const char* which : {"best", "thesis_design"}) {

@@ -188,7 +188,7 @@ TEST(StudyReport, EveryPageIsWellFormedAndEveryLinkResolves) {
   const auto& f = fixture();
   ASSERT_EQ(f.status, 0) << f.err;
   EXPECT_TRUE(f.err.empty()) << f.err;
-  for (const fs::path page : {f.dir / "index.html", f.dir / "fd_vs_fn" / "report.html",
+  for (const fs::path& page : {f.dir / "index.html", f.dir / "fd_vs_fn" / "report.html",
                               f.dir / "single wheel" / "report.html"}) {
     ASSERT_TRUE(fs::exists(page)) << page;
     const std::string html = readFile(page);

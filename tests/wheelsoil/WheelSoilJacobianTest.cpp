@@ -139,7 +139,9 @@ void checkJacobian(terra::LateralModel lateral, const Case& c, double camber) {
   EXPECT_EQ(r1.force_W, r2.force_W);
   EXPECT_EQ(r1.torque_W, r2.torque_W);
   EXPECT_GT(std::abs(r2.forces.normal), 10.0);
-  if (lateral != terra::LateralModel::None && c.v_y != 0.0) EXPECT_GT(std::abs(r2.forces.lateral), 1e-3);
+  if (lateral != terra::LateralModel::None && c.v_y != 0.0) {
+    EXPECT_GT(std::abs(r2.forces.lateral), 1e-3);
+  }
 
   auto scratch = s.el->makeData();
   for (int row = 0; row < 2; ++row) {

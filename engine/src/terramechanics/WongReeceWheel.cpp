@@ -132,11 +132,6 @@ void WongReeceWheel::applyLateral(WheelForces& f, double side_shear, double bull
 }
 
 namespace {
-// C1 smoothstep on [0, 1].
-double smoothstep(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
-}
 
 void fillResolved(WheelForces& f, double r) {
   f.drawbar_pull = f.traction - f.resistance;

@@ -10,6 +10,7 @@
 #include "rover/optimize/design/BoundedSearch.hpp"
 #include "rover/optimize/sweep/Sweep.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 
@@ -19,21 +20,6 @@ namespace desc = rover::description;
 namespace qs = rover::quasistatic;
 
 namespace {
-
-// Mean rim speed omega r of the wheel motors at the end of their time shapes
-// (rover_sim's 100 % no-slip speed, as rcp_design_optimum's max_dbp).
-double meanRimSpeed(const desc::RoverDescription& d) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& w : d.wheels)
-    for (const auto& m : d.motors)
-      if (m.joint == w.joint) {
-        sum += std::abs(m.omega * m.shape.value(1e30)) * w.radius;
-        ++n;
-      }
-  if (n == 0) throw InputError("realize_loads: the rover has no wheel motor (no rim speed to slip against)");
-  return sum / n;
-}
 
 desc::Assignments assign(const std::vector<std::string>& names, const std::vector<double>& x) {
   desc::Assignments a;
@@ -79,7 +65,7 @@ RealizedState realizedState(const desc::RoverDescription& d, const terra::Soil& 
   qs::QuasiStaticScenario sc;
   sc.soil = soil;
   sc.gravity = o.gravity;
-  sc.body_velocity = (1.0 - o.slip) * meanRimSpeed(d);
+  sc.body_velocity = (1.0 - o.slip) * desc::meanRimSpeed(d);
   try {
     const qs::QuasiStaticResult r = qs::solveQuasiStatic(d, sc);
     s.steady = true;
@@ -236,7 +222,7 @@ DynamicDrawbarPull dynamicDrawbarPull(const desc::RoverDescription& d, const ter
   bo.ground = desc::ContactModel::Soil;
   bo.soil = soil;
   if (!(bo.soil.c_z > 0.0)) bo.soil.c_z = 600.0;  // rover_sim's start-up damping; it vanishes at steady state
-  bo.body_velocity = (1.0 - slip) * meanRimSpeed(d);
+  bo.body_velocity = (1.0 - slip) * desc::meanRimSpeed(d);
   bo.wheel_options.speed_regularization = 1e-3;  // rover_sim's driving value
   desc::SimulationOptions so;
   so.duration = duration_s;
