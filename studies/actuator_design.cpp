@@ -464,11 +464,7 @@ void ActuatorDesign::report(study::Report& r) const {
   }
   study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
   if (!r.quiet()) {
-    auto g4 = [](double x) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", x);
-      return std::string(buf);
-    };
+    const auto g4 = study::fourDigits;
     std::cout << "climb of a " << g4(p.number("step_height")) << " m step (placement " << p.text("placement")
               << ", d = " << d_rover << " m): bogie angle " << g4(amin) << " .. " << g4(amax)
               << " deg, actuator length " << g4(lmin) << " .. " << g4(lmax) << " m (thesis, 0.3 m step: 0.30 .. 0.39), bogie torque "

@@ -21,7 +21,6 @@
 // it): its rows say so. Everything else is a prediction.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -51,12 +50,6 @@ const Part kTable45[3][3] = {{{0, 150, 0.89}, {20, 98, 0.53}, {50, 22.4, 0.42}},
 
 std::string caseName(int k) { return "case" + std::to_string(k); }
 std::string constantName(int k, double T) { return caseName(k) + "_T" + formatNumber(T); }
-
-std::string g4(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
 
 struct BogieTorqueSlopes : study::Study {
   study::StudyInfo info() const override {
@@ -163,25 +156,25 @@ struct BogieTorqueSlopes : study::Study {
         const auto cst = ch4::stageRows(t, constantName(k, T));
         std::string constant;
         if (!cst.empty())
-          constant = "; held from t = 0: NFD " + g4(v(cst[0], "nfd_N")) + " N, slip " + g4(v(cst[0], "slip")) +
+          constant = "; held from t = 0: NFD " + study::fourDigits(v(cst[0], "nfd_N")) + " N, slip " + study::fourDigits(v(cst[0], "slip")) +
                      ", valid " + yes(cst[0], "valid");
         const std::string state = std::string("ours: valid ") + yes(st[s], "valid") + " (steady " +
                                   yes(st[s], "steady") + ", every wheel loaded " + yes(st[s], "wheels_loaded") +
-                                  ", front wheels " + g4(v(st[s], "front_N")) + " N, body pitch " +
-                                  g4(v(st[s], "pitch_deg")) + " deg)" + constant + "; quasi-static " +
-                                  (v(st[s], "qs_ok") == 1.0 ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, slip " +
-                                                                   g4(v(st[s], "qs_slip"))
+                                  ", front wheels " + study::fourDigits(v(st[s], "front_N")) + " N, body pitch " +
+                                  study::fourDigits(v(st[s], "pitch_deg")) + " deg)" + constant + "; quasi-static " +
+                                  (v(st[s], "qs_ok") == 1.0 ? "NFD " + study::fourDigits(v(st[s], "qs_nfd_N")) + " N, slip " +
+                                                                   study::fourDigits(v(st[s], "qs_slip"))
                                                              : std::string("no steady state"));
-        summary << "  case " << k << "  T = " << g4(T) << " N m: NFD " << g4(v(st[s], "nfd_N")) << " N, slip "
-                << g4(v(st[s], "slip")) << " (front/middle/rear wheels " << g4(v(st[s], "slip_front")) << " / "
-                << g4(v(st[s], "slip_middle")) << " / " << g4(v(st[s], "slip_rear")) << "), loads "
-                << g4(v(st[s], "front_N")) << " / " << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N"))
+        summary << "  case " << k << "  T = " << study::fourDigits(T) << " N m: NFD " << study::fourDigits(v(st[s], "nfd_N")) << " N, slip "
+                << study::fourDigits(v(st[s], "slip")) << " (front/middle/rear wheels " << study::fourDigits(v(st[s], "slip_front")) << " / "
+                << study::fourDigits(v(st[s], "slip_middle")) << " / " << study::fourDigits(v(st[s], "slip_rear")) << "), loads "
+                << study::fourDigits(v(st[s], "front_N")) << " / " << study::fourDigits(v(st[s], "middle_N")) << " / " << study::fourDigits(v(st[s], "rear_N"))
                 << " N; " << state.substr(6) << "\n";
         // Compare with Table 4.5 where this stage's torque is the thesis part's.
         if (s < 3 && std::abs(T - kTable45[k - 1][s].torque) < 1e-9) {
           const Part& th = kTable45[k - 1][s];
           const std::string what =
-              "Table 4.4 case " + std::to_string(k) + " (" + g4(kSlopeDeg[k - 1]) + " deg), T = " + g4(T) + " N m";
+              "Table 4.4 case " + std::to_string(k) + " (" + study::fourDigits(kSlopeDeg[k - 1]) + " deg), T = " + study::fourDigits(T) + " N m";
           const std::string where =
               "thesis Table 4.5 (L1220-L1226)" + std::string(k == 2 ? ", L1218" : "") + "; " + state;
           if (k == 2 && s == 0) {
@@ -197,30 +190,30 @@ struct BogieTorqueSlopes : study::Study {
         if (s == 0)
           middle_most.add(v(st[s], "valid") == 1.0,
                           v(st[s], "middle_N") > v(st[s], "front_N") && v(st[s], "middle_N") > v(st[s], "rear_N"),
-                          cs + " loads " + g4(v(st[s], "front_N")) + " / " + g4(v(st[s], "middle_N")) + " / " +
-                              g4(v(st[s], "rear_N")) + " N;");
+                          cs + " loads " + study::fourDigits(v(st[s], "front_N")) + " / " + study::fourDigits(v(st[s], "middle_N")) + " / " +
+                              study::fourDigits(v(st[s], "rear_N")) + " N;");
         if (s == 0) continue;
         const CsvRow *a = st[s - 1], *b = st[s];
         const bool both = v(a, "valid") == 1.0 && v(b, "valid") == 1.0;
-        const std::string step = cs + " T " + g4(v(a, "torque_Nm")) + " -> " + g4(T) + ": ";
+        const std::string step = cs + " T " + study::fourDigits(v(a, "torque_Nm")) + " -> " + study::fourDigits(T) + ": ";
         transfer.add(both, v(b, "front_N") > v(a, "front_N") && v(b, "middle_N") < v(a, "middle_N"),
-                     step + "front " + g4(v(a, "front_N")) + " -> " + g4(v(b, "front_N")) + " N, middle " +
-                         g4(v(a, "middle_N")) + " -> " + g4(v(b, "middle_N")) + " N;");
-        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + g4(v(a, "nfd_N")) + " -> " + g4(v(b, "nfd_N")) + " N;");
-        slip_down.add(both, v(b, "slip") < v(a, "slip"), step + g4(v(a, "slip")) + " -> " + g4(v(b, "slip")) + ";");
+                     step + "front " + study::fourDigits(v(a, "front_N")) + " -> " + study::fourDigits(v(b, "front_N")) + " N, middle " +
+                         study::fourDigits(v(a, "middle_N")) + " -> " + study::fourDigits(v(b, "middle_N")) + " N;");
+        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + study::fourDigits(v(a, "nfd_N")) + " -> " + study::fourDigits(v(b, "nfd_N")) + " N;");
+        slip_down.add(both, v(b, "slip") < v(a, "slip"), step + study::fourDigits(v(a, "slip")) + " -> " + study::fourDigits(v(b, "slip")) + ";");
         const auto ca = ch4::stageRows(t, constantName(k, v(a, "torque_Nm"))), cb = ch4::stageRows(t, constantName(k, T));
         if (!ca.empty() && !cb.empty()) {
           const bool cv = v(ca[0], "valid") == 1.0 && v(cb[0], "valid") == 1.0;
           c_nfd.add(cv, v(cb[0], "nfd_N") < v(ca[0], "nfd_N"),
-                    step + g4(v(ca[0], "nfd_N")) + " -> " + g4(v(cb[0], "nfd_N")) + " N;");
+                    step + study::fourDigits(v(ca[0], "nfd_N")) + " -> " + study::fourDigits(v(cb[0], "nfd_N")) + " N;");
           c_slip.add(cv, v(cb[0], "slip") < v(ca[0], "slip"),
-                     step + g4(v(ca[0], "slip")) + " -> " + g4(v(cb[0], "slip")) + ";");
+                     step + study::fourDigits(v(ca[0], "slip")) + " -> " + study::fourDigits(v(cb[0], "slip")) + ";");
         }
         if (std::isfinite(v(a, "qs_ok"))) {
           const bool qv = v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0;
           q_nfd.add(qv, v(b, "qs_nfd_N") < v(a, "qs_nfd_N"),
-                    step + g4(v(a, "qs_nfd_N")) + " -> " + g4(v(b, "qs_nfd_N")) + " N;");
-          q_slip.add(qv, v(b, "qs_slip") < v(a, "qs_slip"), step + g4(v(a, "qs_slip")) + " -> " + g4(v(b, "qs_slip")) + ";");
+                    step + study::fourDigits(v(a, "qs_nfd_N")) + " -> " + study::fourDigits(v(b, "qs_nfd_N")) + " N;");
+          q_slip.add(qv, v(b, "qs_slip") < v(a, "qs_slip"), step + study::fourDigits(v(a, "qs_slip")) + " -> " + study::fourDigits(v(b, "qs_slip")) + ";");
         }
       }
       if (v(st.front(), "valid") == 1.0 && v(st.back(), "valid") == 1.0 && st.size() > 1)
@@ -228,7 +221,7 @@ struct BogieTorqueSlopes : study::Study {
 
       // Figs. 4.28-4.29 (and the normal forces behind them) for this case.
       const std::string cn = caseName(k), title = "RCP on Table 4.4 case " + std::to_string(k) + " (" +
-                                                  g4(kSlopeDeg[k - 1]) + " deg), T stepped (stage_starts)";
+                                                  study::fourDigits(kSlopeDeg[k - 1]) + " deg), T stepped (stage_starts)";
       r.plot("nfd_" + cn, {title + " (Fig. 4.28)", "Time [s]", "NFD [N] / bogie torque [N m]",
                            {ch4::historySeries(t, cn, "nfd_N", "NFD (sample std)"),
                             ch4::historySeries(t, cn, "torque_Nm", "bogie torque T [N m]", 2)},
@@ -274,8 +267,8 @@ struct BogieTorqueSlopes : study::Study {
       rows.push_back(study::trendRow(
           "the slip gain from the bogie torque is largest on the lowest-k_phi slope (case 1 > 2 > 3)",
           slip_gain[1] > slip_gain[2] && slip_gain[2] > slip_gain[3],
-          "slip(first stage) - slip(last stage): " + g4(slip_gain[1]) + ", " + g4(slip_gain[2]) + ", " +
-              g4(slip_gain[3]) + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
+          "slip(first stage) - slip(last stage): " + study::fourDigits(slip_gain[1]) + ", " + study::fourDigits(slip_gain[2]) + ", " +
+              study::fourDigits(slip_gain[3]) + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
     if (!r.quiet()) std::cout << "bogie_torque_slopes (Table 4.5 per stage):\n" << summary.str();
   }

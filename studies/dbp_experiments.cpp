@@ -27,7 +27,6 @@
 // (Front_Config, 113.2 N), 306.8 N (Front + 9 N m, 97.3 N) and 322.9 N
 // (Front + 25 N m, 69.0 N; ours at 32 N m).
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -46,12 +45,6 @@ namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
 namespace {
-
-std::string g4(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
 
 // Table 4.7 (L1306-L1313).
 const double kTable47Nfd[4] = {141, 125, 70, 63};
@@ -137,8 +130,8 @@ struct DbpExperiments : study::Study {
     auto yes = [&](const CsvRow* row, const char* col) { return v(row, col) == 1.0 ? "yes" : "no"; };
     auto state = [&](const CsvRow* row) {
       return std::string("valid ") + yes(row, "valid") + " (steady " + yes(row, "steady") + ", every wheel loaded " +
-             yes(row, "wheels_loaded") + ", body pitch " + g4(v(row, "pitch_deg")) + " deg); quasi-static " +
-             (v(row, "qs_ok") == 1.0 ? "NFD " + g4(v(row, "qs_nfd_N")) + " N, DBP " + g4(v(row, "qs_drawbar_pull_N")) +
+             yes(row, "wheels_loaded") + ", body pitch " + study::fourDigits(v(row, "pitch_deg")) + " deg); quasi-static " +
+             (v(row, "qs_ok") == 1.0 ? "NFD " + study::fourDigits(v(row, "qs_nfd_N")) + " N, DBP " + study::fourDigits(v(row, "qs_drawbar_pull_N")) +
                                            " N"
                                      : std::string("no steady state"));
     };
@@ -166,22 +159,22 @@ struct DbpExperiments : study::Study {
           qnfd.push_back(v(st[s], "qs_nfd_N"));
           qdbp.push_back(v(st[s], "qs_drawbar_pull_N"));
         }
-        summary << "  experiment " << k << "  T = " << g4(v(st[s], "torque_Nm")) << " N m: NFD "
-                << g4(v(st[s], "nfd_N")) << " N, DBP " << g4(v(st[s], "drawbar_pull_N")) << " N (wheels "
-                << g4(v(st[s], "wheel_dbp_sum_N")) << " N), slip " << g4(v(st[s], "slip")) << ", loads "
-                << g4(v(st[s], "front_N")) << " / " << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N"))
+        summary << "  experiment " << k << "  T = " << study::fourDigits(v(st[s], "torque_Nm")) << " N m: NFD "
+                << study::fourDigits(v(st[s], "nfd_N")) << " N, DBP " << study::fourDigits(v(st[s], "drawbar_pull_N")) << " N (wheels "
+                << study::fourDigits(v(st[s], "wheel_dbp_sum_N")) << " N), slip " << study::fourDigits(v(st[s], "slip")) << ", loads "
+                << study::fourDigits(v(st[s], "front_N")) << " / " << study::fourDigits(v(st[s], "middle_N")) << " / " << study::fourDigits(v(st[s], "rear_N"))
                 << " N; " << state(st[s]) << "\n";
         if (s == 0) continue;
         const CsvRow *a = st[s - 1], *b = st[s];
-        const std::string step = " exp. " + std::to_string(k) + " T " + g4(v(a, "torque_Nm")) + " -> " +
-                                 g4(v(b, "torque_Nm")) + " N m: ";
+        const std::string step = " exp. " + std::to_string(k) + " T " + study::fourDigits(v(a, "torque_Nm")) + " -> " +
+                                 study::fourDigits(v(b, "torque_Nm")) + " N m: ";
         rises.add(v(a, "valid") == 1.0 && v(b, "valid") == 1.0, v(b, "drawbar_pull_N") > v(a, "drawbar_pull_N"),
-                  step + g4(v(a, "drawbar_pull_N")) + " -> " + g4(v(b, "drawbar_pull_N")) + " N;");
+                  step + study::fourDigits(v(a, "drawbar_pull_N")) + " -> " + study::fourDigits(v(b, "drawbar_pull_N")) + " N;");
         q_rises.add(v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0, v(b, "qs_drawbar_pull_N") > v(a, "qs_drawbar_pull_N"),
-                    step + g4(v(a, "qs_drawbar_pull_N")) + " -> " + g4(v(b, "qs_drawbar_pull_N")) + " N;");
+                    step + study::fourDigits(v(a, "qs_drawbar_pull_N")) + " -> " + study::fourDigits(v(b, "qs_drawbar_pull_N")) + " N;");
       }
       rows.push_back({"NFD, experiment " + std::to_string(k) + " of Table 4.7 (" +
-                          (k == 1 ? "Rear_Config" : "Front_Config") + ", T = " + g4(v(st.back(), "torque_Nm")) +
+                          (k == 1 ? "Rear_Config" : "Front_Config") + ", T = " + study::fourDigits(v(st.back(), "torque_Nm")) +
                           " N m)",
                       kTable47Nfd[k - 1], v(st.back(), "nfd_N"), "N",
                       "thesis Table 4.7 (L1306-L1313); ours: the last stage's steady mean, " + state(st.back())});
@@ -203,8 +196,8 @@ struct DbpExperiments : study::Study {
           both && v(last[2], "nfd_N") < v(last[1], "nfd_N") &&
               v(last[2], "drawbar_pull_N") > v(last[1], "drawbar_pull_N"),
           std::string(both ? "" : "not judged: a stage is not valid; ") + "ours: exp. 1 NFD " +
-              g4(v(last[1], "nfd_N")) + " N, DBP " + g4(v(last[1], "drawbar_pull_N")) + " N (" + state(last[1]) +
-              "); exp. 2 NFD " + g4(v(last[2], "nfd_N")) + " N, DBP " + g4(v(last[2], "drawbar_pull_N")) + " N (" +
+              study::fourDigits(v(last[1], "nfd_N")) + " N, DBP " + study::fourDigits(v(last[1], "drawbar_pull_N")) + " N (" + state(last[1]) +
+              "); exp. 2 NFD " + study::fourDigits(v(last[2], "nfd_N")) + " N, DBP " + study::fourDigits(v(last[2], "drawbar_pull_N")) + " N (" +
               state(last[2]) + "); thesis L1302 (Table 4.7: 141 vs 125 N)"));
     }
     // Measured Table 4.6: DBP vs NFD.
@@ -220,14 +213,14 @@ struct DbpExperiments : study::Study {
                                    "Spearman rank correlation of (NFD, DBP) over the " + std::to_string(nfd.size()) +
                                        " valid stages of our experiments (at least 3 needed; " +
                                        std::to_string(left_out) + " left out: not steady, a wheel off the ground or "
-                                       "the body tipped) = " + g4(rho) + "; measured Table 4.6: " + g4(rho_m) +
+                                       "the body tipped) = " + study::fourDigits(rho) + "; measured Table 4.6: " + study::fourDigits(rho_m) +
                                        " over " + std::to_string(mn.size()) + " tests; thesis L1288, L1604"));
     const double qrho = qnfd.size() >= 3 ? opt::spearman(qnfd, qdbp) : std::nan("");
     rows.push_back(study::trendRow("quasi-static: lower NFD, higher drawbar pull at 60 % slip (Table 4.6)", qrho < 0.0,
                                    "Spearman rank correlation of the quasi-static (NFD, DBP) over the " +
                                        std::to_string(qnfd.size()) +
-                                       " stages with a quasi-static steady state (at least 3 needed) = " + g4(qrho) +
-                                       "; measured Table 4.6: " + g4(rho_m) + "; thesis L1288, L1604"));
+                                       " stages with a quasi-static steady state (at least 3 needed) = " + study::fourDigits(qrho) +
+                                       "; measured Table 4.6: " + study::fourDigits(rho_m) + "; thesis L1288, L1604"));
     // Our DBP beside the measured tests of the same configuration (THESIS_CH4 3.9 mapping, an inference).
     struct Map {
       int exp;
@@ -240,15 +233,15 @@ struct DbpExperiments : study::Study {
       if (last.count(x.exp))
         rows.push_back({std::string("drawbar pull at 60 % slip, ") + x.what, x.dbp, v(last[x.exp], "drawbar_pull_N"),
                         "N",
-                        "measured Table 4.6 (NFD " + g4(x.nfd) +
+                        "measured Table 4.6 (NFD " + study::fourDigits(x.nfd) +
                             " N; which test is which configuration is an inference, THESIS_CH4 3.9); ours: "
                             "experiment " +
-                            std::to_string(x.exp) + ", NFD " + g4(v(last[x.exp], "nfd_N")) + " N, " +
+                            std::to_string(x.exp) + ", NFD " + study::fourDigits(v(last[x.exp], "nfd_N")) + " N, " +
                             state(last[x.exp])});
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
 
-    r.plot("drawbar_pull", {"RCP drawbar pull at " + g4(p.number("body_velocity")) + " m/s, omega " +
-                                g4(p.number("omega")) + " rad/s, flat soil " + p.text("soil") + " (Fig. 4.34b)",
+    r.plot("drawbar_pull", {"RCP drawbar pull at " + study::fourDigits(p.number("body_velocity")) + " m/s, omega " +
+                                study::fourDigits(p.number("omega")) + " rad/s, flat soil " + p.text("soil") + " (Fig. 4.34b)",
                             "Time [s]", "Drawbar pull [N]", dbp_series, "bottom right", {}});
     r.plot("nfd", {"NFD during the drawbar-pull experiments", "Time [s]", "NFD [N]", nfd_series, "top right", {}});
     PlotSeries ours{"ours, dynamic (valid stages)", nfd, dbp, "points"}, qs{"ours, quasi-static", qnfd, qdbp, "points"},

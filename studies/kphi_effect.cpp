@@ -180,19 +180,19 @@ struct KphiEffect : study::Study {
     std::map<int, Curve> curves;
     for (const CsvRow& row : t.rows()) {
       if (row.fields[st] != "ok") continue;
-      Curve& c = curves[static_cast<int>(ch4::numberOrNaN(t, row, sl))];
-      c.angle = ch4::numberOrNaN(t, row, ac);
-      c.kphi = ch4::numberOrNaN(t, row, kc);
-      const double n = ch4::numberOrNaN(t, row, nc), s = ch4::numberOrNaN(t, row, sc);
-      if (ch4::numberOrNaN(t, row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s)) {
+      Curve& c = curves[static_cast<int>(t.numberOrNaN(row, sl))];
+      c.angle = t.numberOrNaN(row, ac);
+      c.kphi = t.numberOrNaN(row, kc);
+      const double n = t.numberOrNaN(row, nc), s = t.numberOrNaN(row, sc);
+      if (t.numberOrNaN(row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s)) {
         c.nfd.push_back(n);
         c.slip.push_back(s);
       } else {
         ++c.failed;
         if (std::isfinite(n)) c.fail_nfd.push_back(n);
       }
-      const double qn_ = ch4::numberOrNaN(t, row, qn), qs_ = ch4::numberOrNaN(t, row, qsl);
-      if (ch4::numberOrNaN(t, row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_)) {
+      const double qn_ = t.numberOrNaN(row, qn), qs_ = t.numberOrNaN(row, qsl);
+      if (t.numberOrNaN(row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_)) {
         c.qs_nfd.push_back(qn_);
         c.qs_slip.push_back(qs_);
       }

@@ -46,9 +46,7 @@ constexpr int kAxles = 3;
 // A results cell: NaN for an empty or "nan" cell (a quantity not computed,
 // e.g. no dynamic run), which CsvTable::number refuses.
 double cell(const CsvTable& t, const CsvRow& row, const std::string& column) {
-  const std::string& f = row.fields[t.column(column)];
-  if (f.empty() || f.find("nan") != std::string::npos) return NAN;
-  return t.number(row, t.column(column));
+  return t.numberOrNaN(row, t.column(column));
 }
 
 struct Inputs {

@@ -87,11 +87,17 @@ struct Settings {
   terra::Wheel wheel;
   terra::Soil soil;
   double slip = 0.5;
+  /// The single wheel of passes 1-3 (multipass_optimum's test bed), built once:
+  /// each construction solves for the load capacity.
+  std::vector<opt::QuasiStaticCurve> passes;
+  Settings(const terra::Wheel& w, const terra::Soil& s, double i) : wheel(w), soil(s), slip(i) {
+    for (int pass = 1; pass <= 3; ++pass) passes.emplace_back(opt::passWheel(wheel, soil, pass, slip), slip);
+  }
 };
 
 // Single wheel of pass p (1-3) at load Fn on the multipass soil (multipass_optimum's test bed).
 double singleWheel(const Settings& s, int pass, double Fn) {
-  const opt::QuasiStaticCurve c(opt::passWheel(s.wheel, s.soil, pass, s.slip), s.slip);
+  const opt::QuasiStaticCurve& c = s.passes.at(static_cast<std::size_t>(pass - 1));
   if (Fn >= 0.0 && Fn < c.minLoad()) return 0.0;  // a wheel lifted off (or nearly): no drawbar pull
   if (!(Fn >= c.minLoad() && Fn <= c.maxLoad())) return std::nan("");
   return c.evaluate(Fn).drawbar_pull;
@@ -151,10 +157,7 @@ struct MultipassRover : study::Study {
     const bool dynamic = p.integer("dynamic") == 1;
     ch4::RoverRunOptions o;
     o.duration_s = p.number("duration");
-    Settings s;
-    s.wheel = {d.wheels.front().radius, d.wheels.front().width, 0.0};
-    s.soil = soil;
-    s.slip = p.number("slip");
+    const Settings s({d.wheels.front().radius, d.wheels.front().width, 0.0}, soil, p.number("slip"));
     plan.sweep = opt::Sweep::grid({opt::numbers("bogie_torque_Nm", p.numbers("bogie_torques")),
                                    opt::numbers("payload_x_m", p.numbers("payload_x"))});
     std::vector<std::string> out{"body_velocity_m_s"};
@@ -261,7 +264,7 @@ struct MultipassRover : study::Study {
     const std::string pre = dynamic ? "" : "qs_", model = dynamic ? "dynamic" : "quasi-static";
     auto col = [&](const std::string& c) { return t.column(c); };
     const std::size_t st = col("status"), xc = col("payload_x_m"), tc = col("bogie_torque_Nm");
-    auto num = [&](const CsvRow& row, const std::string& c) { return ch4::numberOrNaN(t, row, col(c)); };
+    auto num = [&](const CsvRow& row, const std::string& c) { return t.numberOrNaN(row, col(c)); };
 
     const auto rover_file = study::dataFile("rovers", r.params().text("rover"), ".toml");
     const desc::RoverDescription d = desc::readRoverDescription(rover_file);
@@ -270,10 +273,9 @@ struct MultipassRover : study::Study {
       if (q.name == "payload_x_m") default_x = q.value;
       if (q.name == "bogie_torque_Nm") default_T = q.value;
     }
-    Settings s;
-    s.wheel = {d.wheels.front().radius, d.wheels.front().width, 0.0};
-    s.soil = ch4::loadRoverSoil(study::dataFile("soils", r.params().text("soil"), ".toml"), d);
-    s.slip = r.params().number("slip");
+    const Settings s({d.wheels.front().radius, d.wheels.front().width, 0.0},
+                     ch4::loadRoverSoil(study::dataFile("soils", r.params().text("soil"), ".toml"), d),
+                     r.params().number("slip"));
 
     // A dynamic run in steady state without a swinging bogie (the others are
     // left out of the comparisons, oscillation_limit).
@@ -352,7 +354,7 @@ struct MultipassRover : study::Study {
     for (const CsvRow& row : t.rows()) {
       if (row.fields[st] != "ok") continue;
       const double n = num(row, pre + "nfd_N"), pull = num(row, pre + "drawbar_pull_N");
-      if (ch4::numberOrNaN(t, row, xc) == default_x && ch4::numberOrNaN(t, row, tc) == default_T) def = &row;
+      if (t.numberOrNaN(row, xc) == default_x && t.numberOrNaN(row, tc) == default_T) def = &row;
       if (dynamic) add(qsp, num(row, "qs_nfd_N"), num(row, "qs_drawbar_pull_N"));
       add(swp, n, num(row, "sw_total_dbp_N"));
       // Only steady runs make the family (a run where a wheel keeps lifting

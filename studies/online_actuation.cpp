@@ -21,7 +21,6 @@
 // step (L1265) and the middle wheels' load falls while the front and rear
 // wheels' rise (L1262).
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -37,12 +36,6 @@ namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
 namespace {
-
-std::string g4(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
 
 struct OnlineActuation : study::Study {
   study::StudyInfo info() const override {
@@ -107,37 +100,37 @@ struct OnlineActuation : study::Study {
     std::ostringstream summary;
     ch4::ValidTrend nfd_down, transfer, q_nfd;
     for (std::size_t s = 0; s < st.size(); ++s) {
-      summary << "  T = " << g4(v(st[s], "torque_Nm")) << " N m: NFD " << g4(v(st[s], "nfd_N"))
-              << " N, starboard loads front / middle / rear " << g4(v(st[s], "front_N")) << " / "
-              << g4(v(st[s], "middle_N")) << " / " << g4(v(st[s], "rear_N")) << " N, DBP "
-              << g4(v(st[s], "drawbar_pull_N")) << " N, steady " << (v(st[s], "steady") == 1.0 ? "yes" : "no")
+      summary << "  T = " << study::fourDigits(v(st[s], "torque_Nm")) << " N m: NFD " << study::fourDigits(v(st[s], "nfd_N"))
+              << " N, starboard loads front / middle / rear " << study::fourDigits(v(st[s], "front_N")) << " / "
+              << study::fourDigits(v(st[s], "middle_N")) << " / " << study::fourDigits(v(st[s], "rear_N")) << " N, DBP "
+              << study::fourDigits(v(st[s], "drawbar_pull_N")) << " N, steady " << (v(st[s], "steady") == 1.0 ? "yes" : "no")
               << ", every wheel loaded " << (v(st[s], "wheels_loaded") == 1.0 ? "yes" : "no") << "; quasi-static "
-              << (v(st[s], "qs_ok") == 1.0 ? "NFD " + g4(v(st[s], "qs_nfd_N")) + " N, loads " +
-                                                 g4(v(st[s], "qs_front_N")) + " / " + g4(v(st[s], "qs_middle_N")) +
-                                                 " / " + g4(v(st[s], "qs_rear_N")) + " N"
+              << (v(st[s], "qs_ok") == 1.0 ? "NFD " + study::fourDigits(v(st[s], "qs_nfd_N")) + " N, loads " +
+                                                 study::fourDigits(v(st[s], "qs_front_N")) + " / " + study::fourDigits(v(st[s], "qs_middle_N")) +
+                                                 " / " + study::fourDigits(v(st[s], "qs_rear_N")) + " N"
                                            : std::string("no steady state"))
               << "\n";
       if (s > 0) {
         const CsvRow *a = st[s - 1], *b = st[s];
         const bool both = v(a, "valid") == 1.0 && v(b, "valid") == 1.0;
-        const std::string step = " T " + g4(v(a, "torque_Nm")) + " -> " + g4(v(b, "torque_Nm")) + " N m: ";
-        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + g4(v(a, "nfd_N")) + " -> " + g4(v(b, "nfd_N")) + " N;");
+        const std::string step = " T " + study::fourDigits(v(a, "torque_Nm")) + " -> " + study::fourDigits(v(b, "torque_Nm")) + " N m: ";
+        nfd_down.add(both, v(b, "nfd_N") < v(a, "nfd_N"), step + study::fourDigits(v(a, "nfd_N")) + " -> " + study::fourDigits(v(b, "nfd_N")) + " N;");
         transfer.add(both,
                      v(b, "middle_N") < v(a, "middle_N") && v(b, "front_N") > v(a, "front_N") &&
                          v(b, "rear_N") > v(a, "rear_N"),
-                     step + "loads " + g4(v(a, "front_N")) + " / " + g4(v(a, "middle_N")) + " / " + g4(v(a, "rear_N")) +
-                         " -> " + g4(v(b, "front_N")) + " / " + g4(v(b, "middle_N")) + " / " + g4(v(b, "rear_N")) +
+                     step + "loads " + study::fourDigits(v(a, "front_N")) + " / " + study::fourDigits(v(a, "middle_N")) + " / " + study::fourDigits(v(a, "rear_N")) +
+                         " -> " + study::fourDigits(v(b, "front_N")) + " / " + study::fourDigits(v(b, "middle_N")) + " / " + study::fourDigits(v(b, "rear_N")) +
                          " N;");
         q_nfd.add(v(a, "qs_ok") == 1.0 && v(b, "qs_ok") == 1.0, v(b, "qs_nfd_N") < v(a, "qs_nfd_N"),
-                  step + g4(v(a, "qs_nfd_N")) + " -> " + g4(v(b, "qs_nfd_N")) + " N;");
+                  step + study::fourDigits(v(a, "qs_nfd_N")) + " -> " + study::fourDigits(v(b, "qs_nfd_N")) + " N;");
       }
     }
     auto state = [&](const CsvRow* row) {
       return std::string("; ours: valid ") + (v(row, "valid") == 1.0 ? "yes" : "no") + " (steady " +
              (v(row, "steady") == 1.0 ? "yes" : "no") + ", every wheel loaded " +
-             (v(row, "wheels_loaded") == 1.0 ? "yes" : "no") + ", body pitch " + g4(v(row, "pitch_deg")) +
+             (v(row, "wheels_loaded") == 1.0 ? "yes" : "no") + ", body pitch " + study::fourDigits(v(row, "pitch_deg")) +
              " deg); quasi-static " +
-             (v(row, "qs_ok") == 1.0 ? "NFD " + g4(v(row, "qs_nfd_N")) + " N" : std::string("no steady state"));
+             (v(row, "qs_ok") == 1.0 ? "NFD " + study::fourDigits(v(row, "qs_nfd_N")) + " N" : std::string("no steady state"));
     };
     if (!st.empty()) {
       const bool zero_first = v(st.front(), "torque_Nm") == 0.0, t32_last = v(st.back(), "torque_Nm") == 32.0;

@@ -173,18 +173,18 @@ struct PayloadEffect : study::Study {
     std::map<double, Curve> curves;
     for (const CsvRow& row : t.rows()) {
       if (row.fields[st] != "ok") continue;
-      Curve& c = curves[ch4::numberOrNaN(t, row, mc)];
-      const double n = ch4::numberOrNaN(t, row, nc), s = ch4::numberOrNaN(t, row, sc);
-      const bool climbed = ch4::numberOrNaN(t, row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s);
-      c.at[{ch4::numberOrNaN(t, row, xc), ch4::numberOrNaN(t, row, tc)}] = climbed ? s : 1.0;
+      Curve& c = curves[t.numberOrNaN(row, mc)];
+      const double n = t.numberOrNaN(row, nc), s = t.numberOrNaN(row, sc);
+      const bool climbed = t.numberOrNaN(row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s);
+      c.at[{t.numberOrNaN(row, xc), t.numberOrNaN(row, tc)}] = climbed ? s : 1.0;
       if (climbed) {
         c.nfd.push_back(n), c.slip.push_back(s);
       } else {
         ++c.failed;
         if (std::isfinite(n)) c.fail_nfd.push_back(n);
       }
-      const double qn_ = ch4::numberOrNaN(t, row, qn), qs_ = ch4::numberOrNaN(t, row, qsl);
-      if (ch4::numberOrNaN(t, row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_))
+      const double qn_ = t.numberOrNaN(row, qn), qs_ = t.numberOrNaN(row, qsl);
+      if (t.numberOrNaN(row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_))
         c.qs_nfd.push_back(qn_), c.qs_slip.push_back(qs_);
     }
     std::vector<PlotSeries> series;

@@ -271,22 +271,18 @@ std::string numberText(double v) {
   return b;
 }
 
-// One dynamic run of design d on `slope_deg` as rover_sim runs it (the
-// verification's settings: Azimi damping 600 N s/m for the start-up when the
+// One dynamic run of design d on `slope_deg` as rover_sim runs it
+// (chapter4::runRover: Azimi damping 600 N s/m for the start-up when the
 // soil gives none, corrector tolerance 1e-12); body_velocity NaN: free.
 description::SimulationResult runDynamic(const Problem& pr, const description::RoverDescription& d, double slope_deg,
                                          double body_velocity, double duration) {
-  description::BuildOptions o;
-  o.gravity = pr.scenario.gravity;
-  o.soil = pr.scenario.soil;
-  if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
-  o.terrain.kind = description::TerrainSpec::Kind::Slope;
-  o.terrain.slope_deg = slope_deg;
-  o.body_velocity = body_velocity;
-  description::SimulationOptions so;
-  so.duration = duration;
-  so.integrator.absolute_tolerance = 1e-12;
-  return description::simulateRover(d, description::buildRoverModel(d, o), so);
+  description::TerrainSpec terrain;
+  terrain.kind = description::TerrainSpec::Kind::Slope;
+  terrain.slope_deg = slope_deg;
+  ch4::RoverRunOptions ro;
+  ro.duration_s = duration;
+  ro.body_velocity = body_velocity;
+  return ch4::runRover(d, ch4::withRoverDamping(pr.scenario.soil), terrain, false, ro);
 }
 
 // The steepest slope design d climbs dynamically (bisection of rover_sim
@@ -297,9 +293,7 @@ ch4::SlopeLimit dynamicMaxSlope(const Problem& pr, const description::RoverDescr
   search.tolerance_deg = tolerance_deg;
   ch4::RoverRunOptions ro;
   ro.duration_s = duration;
-  terra::Soil soil = pr.scenario.soil;
-  if (!(soil.c_z > 0.0)) soil.c_z = 600.0;
-  return ch4::maxClimbableSlope(d, soil, search, ro);
+  return ch4::maxClimbableSlope(d, ch4::withRoverDamping(pr.scenario.soil), search, ro);
 }
 
 // The objective of design x in the dynamic model (description drive):
@@ -678,28 +672,20 @@ void RcpDesignOptimum::report(study::Report& r) const {
     const description::RoverDescription d =
         pr.torque_ratio >= 0 ? ch4::torqueDrivenDescription(designOf(pr, verify_x), verify_e.wheel_torques_Nm)
                              : designOf(pr, verify_x);
-    description::BuildOptions o;
-    o.gravity = pr.scenario.gravity;
-    o.soil = pr.scenario.soil;
-    if (!(o.soil.c_z > 0.0)) o.soil.c_z = 600.0;
-    o.terrain.kind = description::TerrainSpec::Kind::Slope;
-    o.terrain.slope_deg = verify_e.slope_deg;
-    if (pr.objective == "max_dbp") o.body_velocity = 0.4 * description::meanRimSpeed(d);
+    double V = std::numeric_limits<double>::quiet_NaN();
+    if (pr.objective == "max_dbp") V = 0.4 * description::meanRimSpeed(d);
     // Torque split: constant wheel torques (internal torques on the wheels) at
     // the prescribed body speed; the drawbar pull should be ~0.
-    if (pr.torque_ratio >= 0) o.body_velocity = pr.torque_speed;
-    description::SimulationOptions so;
-    so.duration = verify_s;
-    so.integrator.absolute_tolerance = 1e-12;
+    if (pr.torque_ratio >= 0) V = pr.torque_speed;
     const auto t0 = std::chrono::steady_clock::now();
     verification = {{"model", "dynamic"}, {"duration_s", verify_s}, {"slope_deg", verify_e.slope_deg}};
     try {
-      const description::SimulationResult sim = description::simulateRover(d, description::buildRoverModel(d, o), so);
+      const description::SimulationResult sim = runDynamic(pr, d, verify_e.slope_deg, V, verify_s);
       const auto& st = sim.steady;
       verification["steady_state_reached"] = st.reached;
       verification["rover_slip"] = st.rover_slip;
       verification["nfd_sample_N"] = st.nfd_sample;
-      verification["drawbar_pull_N"] = std::isfinite(o.body_velocity) ? nlohmann::json(st.drawbar_pull)
+      verification["drawbar_pull_N"] = std::isfinite(V) ? nlohmann::json(st.drawbar_pull)
                                                                        : nlohmann::json(nullptr);
       if (pr.torque_ratio < 0) verification["energy_J_per_m"] = ch4::dynamicEnergyPerMetre(d, st);
       verification["quasi_static"] = {{"rover_slip", verify_e.rover_slip}, {"nfd_sample_N", verify_e.nfd_sample_N},

@@ -1,5 +1,7 @@
 #include "rover/core/Csv.hpp"
 
+#include <limits>
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -148,6 +150,12 @@ double CsvTable::number(const CsvRow& row, std::size_t col) const {
   if (!parseNumber(row.fields.at(col), v))
     throw InputError(source_, row.line, columns_.at(col), "not a finite number: '" + row.fields[col] + "'");
   return v;
+}
+
+double CsvTable::numberOrNaN(const CsvRow& row, std::size_t col) const {
+  const std::string_view f = trim(row.fields.at(col));
+  if (f.empty() || f == "nan" || f == "-nan") return std::numeric_limits<double>::quiet_NaN();
+  return number(row, col);
 }
 
 long CsvTable::integer(const CsvRow& row, std::size_t col) const {

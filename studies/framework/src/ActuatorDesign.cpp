@@ -18,11 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-Vec2 rotate(const Vec2& v, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
 mbd::Vec3 in3(const Vec2& v) { return {v.x(), v.y(), 0.0}; }
 
 const description::Joint* pivotBetween(const description::RoverDescription& d, int body_1, int body_2) {
@@ -194,15 +189,6 @@ ClimbGeometry climbFromDescription(const description::RoverDescription& d, doubl
   return g;
 }
 
-namespace {
-
-struct PathLayout {
-  double x_ground_end;  // centre x where a centre on the ground first touches the step
-  double wall;          // length of the vertical part (h - r, or 0 when h <= r)
-  double alpha_start;   // angle of the centre about the corner where the arc starts
-  double top_start;     // path coordinate where the top begins
-};
-
 PathLayout pathLayout(const ClimbGeometry& g) {
   const double r = g.radius, h = g.step_height;
   PathLayout p;
@@ -219,8 +205,6 @@ PathLayout pathLayout(const ClimbGeometry& g) {
   p.top_start = p.wall + r * (p.alpha_start - 0.5 * kPi);
   return p;
 }
-
-}  // namespace
 
 ProfileContact profileContact(const ClimbGeometry& g, const Vec2& c) {
   const PathLayout p = pathLayout(g);

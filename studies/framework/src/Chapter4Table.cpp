@@ -20,12 +20,7 @@ std::string escape(const std::string& s) {
   return out;
 }
 
-std::string significant(double x) {
-  if (!std::isfinite(x)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
+std::string significant(double x) { return std::isfinite(x) ? fourDigits(x) : "n/a"; }
 
 std::string yesNo(double x) {
   if (!std::isfinite(x)) return "n/a";

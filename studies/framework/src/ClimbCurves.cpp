@@ -106,12 +106,6 @@ Climb climbQuasiStatic(const RoverDescription& desc, const terra::Soil& soil, do
   return c;
 }
 
-Climb climb(ClimbModel model, const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-            const RoverRunOptions& options, double oscillation_limit) {
-  return model == ClimbModel::Dynamic ? climbDynamic(desc, soil, slope_deg, options, oscillation_limit)
-                                      : climbQuasiStatic(desc, soil, slope_deg);
-}
-
 double firstCrossing(std::vector<double> nfd, std::vector<double> slip, double level) {
   std::vector<std::size_t> idx;
   for (std::size_t k = 0; k < nfd.size() && k < slip.size(); ++k)
@@ -127,12 +121,6 @@ double firstCrossing(std::vector<double> nfd, std::vector<double> slip, double l
     return nfd[a] + f * (nfd[b] - nfd[a]);
   }
   return std::numeric_limits<double>::quiet_NaN();
-}
-
-double numberOrNaN(const CsvTable& table, const CsvRow& row, std::size_t column) {
-  const std::string& f = row.fields.at(column);
-  if (f.empty() || f == "nan" || f == "-nan") return std::numeric_limits<double>::quiet_NaN();
-  return table.number(row, column);
 }
 
 }  // namespace rover::study::chapter4

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "rover/core/Error.hpp"
+#include "rover/terramechanics/NormalForceDispersion.hpp"
 
 namespace rover::study::chapter4 {
 
@@ -14,23 +15,6 @@ namespace qs = rover::quasistatic;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-// Membership of the subtree below each body (the body included).
-std::vector<std::vector<bool>> subtreeMembers(const RoverDescription& d) {
-  const std::size_t n = d.bodies.size();
-  std::vector<std::vector<bool>> in(n, std::vector<bool>(n, false));
-  for (std::size_t b = 0; b < n; ++b) {
-    int cur = static_cast<int>(b);
-    while (cur != kGround) {
-      in[static_cast<std::size_t>(cur)][b] = true;
-      int parent = kGround;
-      for (const Joint& j : d.joints)
-        if (j.child == cur) parent = j.parent;
-      cur = parent;
-    }
-  }
-  return in;
-}
 
 // The observative contact force of wheel k is N_k y + F_k x with
 // F_k = c_k N_k + f_k (c: equal-friction coefficient, f: given share).
@@ -73,15 +57,6 @@ double observativeRow(const RoverDescription& d, const std::vector<bool>& in, co
   return known;
 }
 
-double sampleStd(const std::vector<double>& v) {
-  const auto p = static_cast<double>(v.size());
-  if (p < 2) return 0.0;
-  double mean = 0.0;
-  for (double f : v) mean += f / p;
-  double ss = 0.0;
-  for (double f : v) ss += (f - mean) * (f - mean);
-  return std::sqrt(ss / (p - 1.0));
-}
 }  // namespace
 
 double energyPerMetre(const qs::QuasiStaticResult& r) {
@@ -330,7 +305,7 @@ ObservativeLoads observativeLoads(const RoverDescription& d, double slope_deg, d
     in_differential[static_cast<std::size_t>(df.left_joint)] = true;
     in_differential[static_cast<std::size_t>(df.right_joint)] = true;
   }
-  const auto sub = subtreeMembers(d);
+  const auto sub = d.subtrees();
   std::vector<Eigen::RowVectorXd> rows;
   std::vector<double> rhs;
   for (std::size_t j = 0; j < d.joints.size(); ++j) {
@@ -356,7 +331,6 @@ ObservativeLoads observativeLoads(const RoverDescription& d, double slope_deg, d
   // The whole rover: force along y, moments about x and z through the origin
   // (internal torques and actuators cancel; the force along x holds by
   // construction of F_k, the moment about y is what steering would carry).
-  std::vector<bool> all(d.bodies.size(), true);
   for (const int axis : {0, 2}) {
     const Vec3 u = Vec3::Unit(axis);
     Eigen::RowVectorXd row(n);
@@ -401,7 +375,7 @@ ObservativeLoads observativeLoads(const RoverDescription& d, double slope_deg, d
     out.min_normal_N = std::min(out.min_normal_N, N(k));
     out.max_friction = std::max(out.max_friction, out.friction.back());
   }
-  out.nfd_sample_N = sampleStd(out.normal_N);
+  out.nfd_sample_N = terra::normalForceDispersion(out.normal_N, terra::DispersionForm::Sample);
   return out;
 }
 

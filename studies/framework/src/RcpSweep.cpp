@@ -163,26 +163,12 @@ opt::Outputs evaluatePoint(const Setup& su, const RcpSweepSpec& spec, double val
     try {
       SimulationResult sim;
       RoverDescription dd = d;
+      RoverRunOptions ro = su.run;
       if (su.torque_split) {
         dd = torqueDrivenDescription(d, torques);
-        // runRover's settings with the body speed prescribed.
-        BuildOptions bo;
-        bo.gravity = g;
-        bo.soil = su.dyn_soil;
-        bo.terrain = terrain;
-        bo.wheel_options.speed_regularization = 1e-3;
-        bo.body_velocity = su.speed;
-        SimulationOptions so;
-        so.duration = su.run.duration_s;
-        so.integrator.step = su.run.step_s;
-        so.integrator.absolute_tolerance = 1e-12;
-        so.settle_s = su.run.settle_s;
-        so.settle_step = su.run.settle_step_s;
-        so.window_s = su.run.window_s;
-        sim = simulateRover(dd, buildRoverModel(dd, bo), so);
-      } else {
-        sim = runRover(dd, su.dyn_soil, terrain, false, su.run);
+        ro.body_velocity = su.speed;  // runRover's settings with the body speed prescribed
       }
+      sim = runRover(dd, su.dyn_soil, terrain, false, ro);
       const SteadyState& st = sim.steady;
       std::vector<double> N;
       for (const auto& w : st.wheels) N.push_back(w.normal);

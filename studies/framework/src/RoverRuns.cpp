@@ -18,9 +18,12 @@ constexpr double kDefaultDamping = 600.0;  // [N s/m] rover_sim's default (READM
 terra::Soil loadRoverSoil(const std::filesystem::path& file, const RoverDescription& desc) {
   std::vector<double> widths;
   for (const Wheel& w : desc.wheels) widths.push_back(w.width);
-  terra::Soil soil = terra::loadSoil(file, widths);
+  return withRoverDamping(terra::loadSoil(file, widths));
+}
+
+terra::Soil withRoverDamping(terra::Soil soil) {
   // Azimi damping (Eq. 3.9) settles the sinking rover (as rover_sim).
-  if (soil.c_z == 0.0) soil.c_z = kDefaultDamping;
+  if (!(soil.c_z > 0.0)) soil.c_z = kDefaultDamping;
   return soil;
 }
 

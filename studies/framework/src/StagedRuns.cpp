@@ -300,9 +300,7 @@ std::vector<const CsvRow*> stageRows(const CsvTable& t, const std::string& scena
 }
 
 double cellNumber(const CsvTable& t, const CsvRow& row, const std::string& column) {
-  const std::string& f = row.fields.at(t.column(column));
-  if (f.empty() || f == "nan" || f == "-nan") return kNaN;
-  return t.number(row, t.column(column));
+  return t.numberOrNaN(row, t.column(column));
 }
 
 }  // namespace rover::study::chapter4

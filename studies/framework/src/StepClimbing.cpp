@@ -12,28 +12,12 @@ namespace rover::study::chapter4 {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-Vec2 rotated(const Vec2& v, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Is body b in the subtree of `root` (b itself included)? parent[b] = -1 at the tree's root.
 bool inSubtree(const std::vector<int>& parent, int b, int root) {
   for (int k = b, guard = 0; k >= 0 && guard <= static_cast<int>(parent.size()); k = parent[k], ++guard)
     if (k == root) return true;
   return false;
-}
-
-// Path length of the centre's offset curve on the wall and on the corner arc.
-std::pair<double, double> wallAndArc(const ClimbGeometry& g) {
-  const double r = g.radius, h = g.step_height;
-  if (h >= r) return {h - r, r * 0.5 * kPi};
-  const double dx = std::sqrt(r * r - (r - h) * (r - h));
-  return {0.0, r * (std::atan2(r - h, -dx) - 0.5 * kPi)};
 }
 
 }  // namespace
@@ -96,7 +80,8 @@ const char* toString(WheelPhase phase) {
 
 WheelPhase wheelPhase(const ClimbGeometry& g, const Vec2& centre) {
   const double path = profileContact(g, centre).path;
-  const auto [wall, arc] = wallAndArc(g);
+  const PathLayout layout = pathLayout(g);
+  const double wall = layout.wall, arc = layout.top_start - layout.wall;
   const double eps = 1e-12;
   if (path < eps) return WheelPhase::Ground;
   if (path < wall - eps) return WheelPhase::Wall;
@@ -116,11 +101,11 @@ ProfilePoint profilePoint(const ClimbGeometry& g, const Vec2& c) {
 }
 
 Vec2 mainCom(const ClimbGeometry& g, const ClimbMasses& m, const ClimbPose& p) {
-  return p.pivot + rotated(m.main_com - g.pivot, p.body_pitch);
+  return p.pivot + rotate(m.main_com - g.pivot, p.body_pitch);
 }
 
 Vec2 bogieCom(const ClimbGeometry& g, const ClimbMasses& m, const ClimbPose& p) {
-  return p.pivot + rotated(m.bogie_com - g.pivot, p.body_pitch + p.bogie_angle);
+  return p.pivot + rotate(m.bogie_com - g.pivot, p.body_pitch + p.bogie_angle);
 }
 
 double potentialEnergy(const ClimbGeometry& g, const ClimbMasses& m, const ClimbPose& p) {

@@ -1,6 +1,7 @@
 #include "rover/studies/ThesisComparison.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "rover/core/AtomicFile.hpp"
@@ -48,6 +49,12 @@ std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::pat
   for (const CsvRow& r : t.rows())
     rows.push_back({r.fields[item], numberOrNan(r, thesis), numberOrNan(r, ours), r.fields[unit], r.fields[note]});
   return rows;
+}
+
+std::string fourDigits(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
 }
 
 bool isTrend(const ThesisComparisonRow& row) { return row.note.rfind("trend:", 0) == 0; }

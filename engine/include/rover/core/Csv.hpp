@@ -59,6 +59,9 @@ class CsvTable {
   /// The number in `row` at column `col`; throws InputError naming the line
   /// and the column when it is not a finite number.
   double number(const CsvRow& row, std::size_t col) const;
+  /// Like number(), but an empty, "nan" or "-nan" cell is NaN: a results
+  /// file's quantity that was not computed (no steady state, no dynamic run).
+  double numberOrNaN(const CsvRow& row, std::size_t col) const;
   /// Like number(), for an integer value.
   long integer(const CsvRow& row, std::size_t col) const;
 

@@ -136,4 +136,21 @@ void RoverDescription::resolvePoints() {
   }
 }
 
+std::vector<std::vector<bool>> RoverDescription::subtrees() const {
+  const std::size_t n = bodies.size();
+  std::vector<std::vector<bool>> in(n, std::vector<bool>(n, false));
+  for (std::size_t b = 0; b < n; ++b) {
+    // Walk up from b: b belongs to the subtree of each ancestor.
+    int cur = static_cast<int>(b);
+    while (cur != kGround) {
+      in[static_cast<std::size_t>(cur)][b] = true;
+      int parent = kGround;
+      for (const Joint& j : joints)
+        if (j.child == cur) parent = j.parent;
+      cur = parent;
+    }
+  }
+  return in;
+}
+
 }  // namespace rover::description

@@ -11,24 +11,6 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// Membership of the subtree below each body (the body included).
-std::vector<std::vector<bool>> subtrees(const RoverDescription& d) {
-  const std::size_t n = d.bodies.size();
-  std::vector<std::vector<bool>> in(n, std::vector<bool>(n, false));
-  for (std::size_t b = 0; b < n; ++b) {
-    // Walk up from b: b belongs to the subtree of each ancestor.
-    int cur = static_cast<int>(b);
-    while (cur != kGround) {
-      in[static_cast<std::size_t>(cur)][b] = true;
-      int parent = kGround;
-      for (const Joint& j : d.joints)
-        if (j.child == cur) parent = j.parent;
-      cur = parent;
-    }
-  }
-  return in;
-}
-
 // One virtual-work row: the moment about axis u through p of the forces on
 // the bodies with in[b] true; wheel coefficients in `row`, the known moments
 // (gravity, internal torques, actuators) returned.
@@ -77,7 +59,7 @@ WheelLoads staticWheelLoads(const RoverDescription& d, double g, double t) {
     in_differential[static_cast<std::size_t>(d.differentials[k].left_joint)] = static_cast<int>(k);
     in_differential[static_cast<std::size_t>(d.differentials[k].right_joint)] = static_cast<int>(k);
   }
-  const auto sub = subtrees(d);
+  const auto sub = d.subtrees();
   std::vector<Eigen::RowVectorXd> rows;
   std::vector<double> rhs;
   for (std::size_t j = 0; j < d.joints.size(); ++j) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
@@ -69,21 +70,14 @@ struct Spin {
   enum class Kind { Rate, Torque, VelocityMotor } kind = Kind::Rate;
   double rate = 0.0;    // Rate [rad/s]
   double torque = 0.0;  // Torque [N m]
-  double omega_ref = 0.0, k = 0.0, T_lim = 0.0;  // Eq. (4.4), THESIS_CH4 A10
+  double omega_ref = 0.0;  // VelocityMotor: Eq. (4.4)'s reference rate (start value of omega)
   // A description velocity motor is the builder's mbd::VelocityMotor element
-  // (RoverModel::motor_force): its torque is already among the applied
-  // wrenches f_a (and its exact Jacobian in mbd::ForceJacobian), so the spin
-  // balance must not add the law a second time. Its force index, or none.
+  // (RoverModel::motor_force): its torque (Eq. 4.4, THESIS_CH4 A10) is
+  // already among the applied wrenches f_a, with its exact Jacobian in
+  // mbd::ForceJacobian, so the spin balance adds no law of its own.
   std::optional<mbd::ForceIndex> element;
-  // Motor torque on the wheel about its joint axis and its derivative.
-  double law(double omega, double& dT) const {
-    dT = 0.0;
-    if (kind == Kind::Torque) return torque;
-    const double T = k * (omega_ref - omega);
-    if (T >= T_lim) return T_lim;
-    dT = -k;
-    return T;
-  }
+  // The torque the spin balance adds: a prescribed torque (constant in omega).
+  double prescribedTorque() const { return kind == Kind::Torque ? torque : 0.0; }
 };
 
 // The unknowns (the Newton state).
@@ -390,9 +384,9 @@ Problem::Problem(const RoverDescription& d, const QuasiStaticScenario& s) : d_(d
             } else {
               sp.kind = Spin::Kind::VelocityMotor;
               sp.omega_ref = m.omega * m.shape.value(shape_t);
-              sp.k = m.k;
-              sp.T_lim = m.T_lim;
               sp.element = model_.motor_force[mi];
+              if (!sp.element)
+                throw std::logic_error("quasi-static rover: velocity motor '" + m.name + "' built without its element");
             }
           }
         }
@@ -553,8 +547,7 @@ void Problem::evaluate(const State& x, VectorXd& R, MatrixXd* J) {
     double Q = S[static_cast<std::size_t>(i)].dot(F_);
     if (m >= m_spin0_) {
       const std::size_t k = static_cast<std::size_t>(m - m_spin0_);
-      double dT = 0.0;
-      if (!spin_[k].element) Q += spin_[k].law(x.omega[k], dT);
+      Q += spin_[k].prescribedTorque();
     }
     scale(i) = motions_[static_cast<std::size_t>(m)].moment ? 1.0 / (weight_ * length_) : 1.0 / weight_;
     R(i) = Q * scale(i);
@@ -628,14 +621,6 @@ void Problem::evaluate(const State& x, VectorXd& R, MatrixXd* J) {
         if (any) dQ += dlin.dot(F_.segment<3>(6 * eng_[b])) + dang.dot(F_.segment<3>(6 * eng_[b] + 3));
       }
       (*J)(i, j) += dQ;
-    }
-    if (m >= m_spin0_) {
-      const std::size_t k = static_cast<std::size_t>(m - m_spin0_);
-      if (spin_unknown_[k] >= 0) {
-        double dT = 0.0;
-        spin_[k].law(x.omega[k], dT);
-        if (!spin_[k].element) (*J)(i, spin_unknown_[k]) += dT;
-      }
     }
     J->row(i) *= scale(i);
   }
@@ -814,14 +799,13 @@ QuasiStaticResult Problem::report(const State& x, int iterations, double residua
     w.sinkage_m = rd.state.z;
     w.pass = rd.pass;
     w.omega_rad_s = x.omega[k];
-    double dT = 0.0;
     // Spin balance of the wheel: T + a . n_G = 0.
     if (spin_[k].kind == Spin::Kind::Rate)
       w.motor_torque_Nm = -column(m_spin0_ + static_cast<int>(k)).dot(F_);
     else if (spin_[k].element)
       w.motor_torque_Nm = data_->forceData<mbd::VelocityMotor::Data>(*spin_[k].element).torque;  // the engine's law
     else
-      w.motor_torque_Nm = spin_[k].law(x.omega[k], dT);
+      w.motor_torque_Nm = spin_[k].prescribedTorque();
     normals.push_back(w.normal_N);
     out.wheels.push_back(w);
   }

@@ -283,6 +283,10 @@ struct RoverDescription {
   Vec3 contactPoint(int w) const;
   /// Recomputes every anchored point (BodyPoint::point_W) from its joint.
   void resolvePoints();
+  /// Subtree membership of the joint tree: [a][b] is true when body b is a
+  /// or lies below it (the virtual-work rows of the static and observative
+  /// models sum the forces on a joint's subtree).
+  std::vector<std::vector<bool>> subtrees() const;
 };
 
 }  // namespace rover::description

@@ -43,6 +43,10 @@ void writeThesisComparison(const std::filesystem::path& file, const std::vector<
 /// (relativeDifference), so there is one definition.
 std::vector<ThesisComparisonRow> readThesisComparison(const std::filesystem::path& file);
 
+/// x with 4 significant digits (printf %.4g; "nan", "inf" as printf gives
+/// them): the precision of the Chapter 4 table, for numbers in notes.
+std::string fourDigits(double x);
+
 /// The one definition of a trend row: its note begins with "trend:" (trendRow).
 bool isTrend(const ThesisComparisonRow& row);
 

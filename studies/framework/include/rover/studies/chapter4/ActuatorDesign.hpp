@@ -38,6 +38,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <cmath>
 #include <vector>
 
 #include "rover/rovers/description/RoverDescription.hpp"
@@ -108,6 +109,23 @@ struct ClimbGeometry {
   double step_height = 0.3;   ///< [m]
   double step_x = 0.0;        ///< x of the step's wall [m]
 };
+
+/// Where a wheel centre's offset curve (ground, wall, corner arc, top)
+/// changes piece, for one wheel of radius g.radius and the step of g.
+struct PathLayout {
+  double x_ground_end = 0.0;  ///< centre x where a centre on the ground first touches the step [m]
+  double wall = 0.0;          ///< length of the vertical part (h - r, or 0 when h <= r) [m]
+  double alpha_start = 0.0;   ///< angle of the centre about the corner where the arc starts [rad]
+  double top_start = 0.0;     ///< path coordinate where the top begins [m]
+};
+PathLayout pathLayout(const ClimbGeometry& g);
+
+/// Planar helpers of the side view: z component of a x b, and v turned by a [rad].
+inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline Vec2 rotate(const Vec2& v, double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
 
 /// The RCP's side view from its description: the starboard front, middle
 /// and rear wheels and the starboard side-bogie pivot (names of rcp.toml);

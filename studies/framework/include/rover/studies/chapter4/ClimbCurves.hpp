@@ -71,8 +71,6 @@ double slipOscillation(const description::SimulationResult& run);
 Climb climbDynamic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
                    const RoverRunOptions& options, double oscillation_limit = 0.1);
 Climb climbQuasiStatic(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg);
-Climb climb(ClimbModel model, const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
-            const RoverRunOptions& options, double oscillation_limit = 0.1);
 
 /// The NFD at which the curve (points sorted by NFD; NaN points dropped)
 /// first reaches `level`: linear interpolation between the last point below
@@ -80,8 +78,5 @@ Climb climb(ClimbModel model, const description::RoverDescription& desc, const t
 /// or the first point already does (no crossing inside the range).
 double firstCrossing(std::vector<double> nfd, std::vector<double> slip, double level);
 
-/// A results.csv number that may be NaN (a failed climb's columns): "nan"
-/// or an empty field read as NaN, anything else as CsvTable::number.
-double numberOrNaN(const CsvTable& table, const CsvRow& row, std::size_t column);
 
 }  // namespace rover::study::chapter4

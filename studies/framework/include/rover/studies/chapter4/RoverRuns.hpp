@@ -39,6 +39,9 @@ struct RoverRunOptions {
 /// A soil file for the wheels of `desc` (widths checked) with the rover_sim
 /// default damping c_z = 600 N s/m when the file gives none.
 terra::Soil loadRoverSoil(const std::filesystem::path& file, const description::RoverDescription& desc);
+/// `soil` with rover_sim's start-up damping c_z = 600 N s/m when it gives
+/// none (Eq. 3.9; it vanishes at steady state).
+terra::Soil withRoverDamping(terra::Soil soil);
 
 /// One run on soft soil. `at_rest`: the motors held at zero rate (the
 /// default configuration standing on flat ground, L2074).
