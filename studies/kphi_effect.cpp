@@ -50,17 +50,6 @@ namespace desc = rover::description;
 
 namespace {
 
-// Least-squares slope of y on x (NaN with fewer than two distinct x).
-double lsSlope(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = std::min(x.size(), y.size());
-  if (n < 2) return std::nan("");
-  double mx = 0, my = 0;
-  for (std::size_t k = 0; k < n; ++k) mx += x[k] / n, my += y[k] / n;
-  double sxy = 0, sxx = 0;
-  for (std::size_t k = 0; k < n; ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
-  return sxx > 0 ? sxy / sxx : std::nan("");
-}
-
 struct KphiEffect : study::Study {
   study::StudyInfo info() const override {
     return {"kphi_effect", "slip vs NFD of the RCP on the three Table 4.8 slopes (k_phi 2000/1410/820 kN/m^3)",
@@ -74,29 +63,9 @@ struct KphiEffect : study::Study {
     p.addNumbers("slope_angles", {10.0, 9.3, 8.7}, "deg", "angle of each slope, same order as soils (Table 4.8)")
         .atLeast(0)
         .atMost(45);
-    p.addNumber("omega", 0.4, "rad/s", "wheel rate (not stated for Section 4.10: the Chapter 4 slope runs' L976)")
-        .atLeast(0.01)
-        .atMost(20);
     p.addNumber("payload_mass", 22.5, "kg", "movable mass element (caption L1352)").atLeast(0).atMost(45);
-    p.addNumbers("payload_x", {-0.525, -0.3, -0.1, 0.1, 0.3, 0.55}, "m",
-                 "x of the element: how the NFD is varied (not stated, THESIS_CH4 3.11/A16: as Fig. 4.11, between "
-                 "the rear and front attachments of L1057)")
-        .atLeast(-5)
-        .atMost(5);
-    p.addNumbers("bogie_torques", {0.0, 20.0, 40.0, 60.0}, "N*m",
-                 "side-bogie torque (Section 4.7; > 0 moves load middle -> front), a second way to vary the NFD "
-                 "(the thesis names only the payload for Fig. 4.35; with the element alone the calibrated RCP's NFD stays above ~145 N)")
-        .atLeast(-100)
-        .atMost(100);
-    p.addText("model", "dynamic", "-",
-              "primary model: dynamic (time-stepped, as the thesis) | quasi_static (steady state, ~350x faster); "
-              "the quasi-static columns qs_* are always written");
-    p.addNumber("duration", 4.0, "s", "simulated time of each dynamic climb").atLeast(1).atMost(60);
-    p.addNumber("oscillation_limit", 0.1, "-",
-                "a dynamic climb whose loaded wheels' slip swings by this much or more over the steady window (a "
-                "bogie limit cycle or a tumble; column slip_oscillation) is no steady climb")
-        .above(0)
-        .atMost(10);
+    ch4::declareClimbCurveParameters(p, "the thesis names only the payload for Fig. 4.35; with the element alone "
+                                        "the calibrated RCP's NFD stays above ~145 N");
     p.addNumber("high_slip", 0.9, "-", "slip level of the thresholds (L1345: 'rising up to 90 %')").above(0).below(1);
     p.addNumber("slope1_limit", 0.6, "-", "slope 1's bound (L1345: 'did not exceed 60 %')").above(0).below(1);
   }
@@ -120,61 +89,32 @@ struct KphiEffect : study::Study {
       plan.inputs.push_back(f);
       soil_of[soils[k]] = ch4::loadRoverSoil(f, d);
     }
-    const ch4::ClimbModel model = ch4::parseClimbModel(p.text("model"), "model");
+    const ch4::ClimbCurveSettings settings = ch4::climbCurveSettings(p);
     for (std::size_t k = 0; k < soils.size(); ++k)
-      slopes.push_back({static_cast<double>(k + 1), soils[k], angles[k], ch4::climbModelName(model)});
-    ch4::RoverRunOptions o;
-    o.duration_s = p.number("duration");
+      slopes.push_back({static_cast<double>(k + 1), soils[k], angles[k], ch4::climbModelName(settings.model)});
     plan.sweep = opt::Sweep::product(
         opt::Sweep::list({"slope", "soil", "slope_deg", "model"}, slopes),
         opt::Sweep::grid({opt::numbers("bogie_torque_Nm", p.numbers("bogie_torques")),
                           opt::numbers("payload_x_m", p.numbers("payload_x"))}));
-    plan.outputs = {"nfd_N",    "slip",     "climbed", "slid_back",  "front_N",     "middle_N", "rear_N",
-                    "k_phi_kN", "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
-    const double osc = p.number("oscillation_limit");
-    plan.evaluate = [d, soil_of, o, model, osc](const opt::Point& x) -> opt::Outputs {
+    plan.outputs = ch4::climbOutputColumns();
+    plan.outputs.push_back("k_phi_kN");
+    plan.evaluate = [d, soil_of, settings](const opt::Point& x) -> opt::Outputs {
       const desc::RoverDescription dx = desc::applyDesignParameters(
           d, {{"payload_x_m", x.number("payload_x_m")}, {"bogie_torque_Nm", x.number("bogie_torque_Nm")}});
       const terra::Soil& soil = soil_of.at(x.text("soil"));
-      const double slope = x.number("slope_deg");
-      // No quasi-static steady state with every wheel on the ground (a wheel
-      // lifting off) leaves its columns NaN (climbed 0, slid_back 0).
-      ch4::Climb qs;
-      try {
-        qs = ch4::climbQuasiStatic(dx, soil, slope);
-      } catch (const ComputationError&) {
-      }
-      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o, osc) : qs;
-      return {{"nfd_N", c.nfd_sample_N},
-              {"slip", c.slip},
-              {"climbed", c.climbed ? 1.0 : 0.0},
-              {"slid_back", c.slid_back ? 1.0 : 0.0},
-              {"front_N", c.normal.front},
-              {"middle_N", c.normal.middle},
-              {"rear_N", c.normal.rear},
-              {"k_phi_kN", terra::kPhiToThesisUnits(soil.k_phi)},
-              {"slip_oscillation", c.slip_oscillation},
-              {"run_failed", c.run_failed ? 1.0 : 0.0},
-              {"qs_nfd_N", qs.nfd_sample_N},
-              {"qs_slip", qs.slip},
-              {"qs_climbed", qs.climbed ? 1.0 : 0.0},
-              {"qs_slid_back", qs.slid_back ? 1.0 : 0.0}};
+      opt::Outputs out = ch4::climbOutputs(dx, soil, x.number("slope_deg"), settings);
+      out.emplace_back("k_phi_kN", terra::kPhiToThesisUnits(soil.k_phi));
+      return out;
     };
     return plan;
   }
 
   void report(study::Report& r) const override {
     const CsvTable& t = r.results();
-    const std::size_t st = t.column("status"), sl = t.column("slope"), nc = t.column("nfd_N"), sc = t.column("slip"),
-                      cc = t.column("climbed"), qn = t.column("qs_nfd_N"), qsl = t.column("qs_slip"),
-                      ac = t.column("slope_deg"), kc = t.column("k_phi_kN");
+    const std::size_t st = t.column("status"), sl = t.column("slope"), ac = t.column("slope_deg"),
+                      kc = t.column("k_phi_kN");
     const std::string model = r.params().text("model");
-    // A curve is made of the steady climbs; a failed climb (slid back, tipped,
-    // no steady state) has no meaningful NFD-slip pair: counted, plotted at 1.
-    const std::size_t qcc = t.column("qs_climbed");
-    struct Curve {
-      std::vector<double> nfd, slip, qs_nfd, qs_slip, fail_nfd;
-      int failed = 0;
+    struct Curve : ch4::ClimbCurve {
       double angle = NAN, kphi = NAN;
     };
     std::map<int, Curve> curves;
@@ -183,35 +123,13 @@ struct KphiEffect : study::Study {
       Curve& c = curves[static_cast<int>(t.numberOrNaN(row, sl))];
       c.angle = t.numberOrNaN(row, ac);
       c.kphi = t.numberOrNaN(row, kc);
-      const double n = t.numberOrNaN(row, nc), s = t.numberOrNaN(row, sc);
-      if (t.numberOrNaN(row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s)) {
-        c.nfd.push_back(n);
-        c.slip.push_back(s);
-      } else {
-        ++c.failed;
-        if (std::isfinite(n)) c.fail_nfd.push_back(n);
-      }
-      const double qn_ = t.numberOrNaN(row, qn), qs_ = t.numberOrNaN(row, qsl);
-      if (t.numberOrNaN(row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_)) {
-        c.qs_nfd.push_back(qn_);
-        c.qs_slip.push_back(qs_);
-      }
+      c.add(t, row);
     }
     std::vector<PlotSeries> series;
-    for (auto& [k, c] : curves) {
-      const std::string name = "slope " + std::to_string(k) + " (k_phi " + formatNumber(c.kphi) + " kN/m^3, " +
-                               formatNumber(c.angle) + " deg)";
-      series.push_back({name + ", " + model, c.nfd, c.slip, "points"});
-      if (!c.fail_nfd.empty())
-        series.push_back({name + ", no steady climb", c.fail_nfd, std::vector<double>(c.fail_nfd.size(), 1.0), "points"});
-      // The quasi-static curve as a line through its points in NFD order.
-      std::vector<std::size_t> idx(c.qs_nfd.size());
-      for (std::size_t j = 0; j < idx.size(); ++j) idx[j] = j;
-      std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return c.qs_nfd[a] < c.qs_nfd[b]; });
-      PlotSeries q{name + ", quasi-static", {}, {}, "lines", 2};
-      for (std::size_t j : idx) q.x.push_back(c.qs_nfd[j]), q.y.push_back(c.qs_slip[j]);
-      series.push_back(q);
-    }
+    for (auto& [k, c] : curves)
+      c.appendSeries(series, "slope " + std::to_string(k) + " (k_phi " + formatNumber(c.kphi) + " kN/m^3, " +
+                                 formatNumber(c.angle) + " deg)",
+                     model);
     r.plot("slip_vs_nfd", {"RCP on the Table 4.8 slopes, " + formatNumber(r.params().number("payload_mass")) +
                                " kg payload (Fig. 4.35)",
                            "NFD [N]", "Slip [-] (failed climbs at 1)", series, "top left",
@@ -257,8 +175,8 @@ struct KphiEffect : study::Study {
     rows.push_back(study::trendRow("slope 3 (lowest k_phi): higher NFD, higher slip", rho3 > 0.0,
                                    "Spearman rank correlation of (NFD, slip) over " + std::to_string(c3.nfd.size()) +
                                        " points = " + formatNumber(rho3) + " (" + from + "); L1345"));
-    const double b1 = lsSlope(curves[1].nfd, curves[1].slip), b2 = lsSlope(curves[2].nfd, curves[2].slip),
-                 b3 = lsSlope(c3.nfd, c3.slip);
+    const double b1 = ch4::leastSquaresSlope(curves[1].nfd, curves[1].slip),
+                 b2 = ch4::leastSquaresSlope(curves[2].nfd, curves[2].slip), b3 = ch4::leastSquaresSlope(c3.nfd, c3.slip);
     rows.push_back(study::trendRow(
         "the lower k_phi, the more the slip depends on the NFD (Fig. 4.35)", b3 > b2 && b2 > b1,
         "least-squares slope of slip vs NFD [1/N]: slope 1 " + formatNumber(b1) + ", slope 2 " + formatNumber(b2) +

@@ -43,16 +43,6 @@ namespace desc = rover::description;
 
 namespace {
 
-double slopeOfFit(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = std::min(x.size(), y.size());
-  if (n < 2) return std::nan("");
-  double mx = 0, my = 0;
-  for (std::size_t k = 0; k < n; ++k) mx += x[k] / n, my += y[k] / n;
-  double sxy = 0, sxx = 0;
-  for (std::size_t k = 0; k < n; ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
-  return sxx > 0 ? sxy / sxx : std::nan("");
-}
-
 // Slip of a curve at NFD x by linear interpolation in NFD order (NaN outside).
 double slipAt(std::vector<double> nfd, std::vector<double> slip, double x) {
   std::vector<std::size_t> idx(nfd.size());
@@ -75,29 +65,12 @@ struct PayloadEffect : study::Study {
     p.addText("rover", "rcp", "-", "rover description: a name in data/rovers/ or a path");
     p.addText("soil", "B", "-", "soil (L1358: soil B of Table 4.1)");
     p.addNumber("slope_deg", 7.5, "deg", "slope angle (L1358)").atLeast(0).atMost(45);
-    p.addNumber("omega", 0.4, "rad/s", "wheel rate (not stated for Section 4.10: the Chapter 4 slope runs' L976)")
-        .atLeast(0.01)
-        .atMost(20);
-    p.addNumbers("payload_masses", {22.5, 45.0}, "kg", "masses of the movable element (L1358)").atLeast(0).atMost(45);
-    p.addNumbers("payload_x", {-0.525, -0.3, -0.1, 0.1, 0.3, 0.55}, "m",
-                 "x of the element: how the NFD is varied (not stated, THESIS_CH4 A16: as Fig. 4.11, between the "
-                 "rear and front attachments of L1057); both masses at the same positions")
-        .atLeast(-5)
-        .atMost(5);
-    p.addNumbers("bogie_torques", {0.0, 20.0, 40.0, 60.0}, "N*m",
-                 "side-bogie torque (Section 4.7; > 0 moves load middle -> front), a second way to vary the NFD "
-                 "(the thesis names only the payload; with the element alone the calibrated RCP's NFD stays above ~150 N)")
-        .atLeast(-100)
-        .atMost(100);
-    p.addText("model", "dynamic", "-",
-              "primary model: dynamic (time-stepped, as the thesis) | quasi_static (steady state, ~350x faster); "
-              "the quasi-static columns qs_* are always written");
-    p.addNumber("duration", 4.0, "s", "simulated time of each dynamic climb").atLeast(1).atMost(60);
-    p.addNumber("oscillation_limit", 0.1, "-",
-                "a dynamic climb whose loaded wheels' slip swings by this much or more over the steady window (a "
-                "bogie limit cycle or a tumble; column slip_oscillation) is no steady climb")
-        .above(0)
-        .atMost(10);
+    p.addNumbers("payload_masses", {22.5, 45.0}, "kg",
+                 "masses of the movable element (L1358), both at the same positions")
+        .atLeast(0)
+        .atMost(45);
+    ch4::declareClimbCurveParameters(p, "the thesis names only the payload; with the element alone the calibrated "
+                                        "RCP's NFD stays above ~150 N");
     p.addNumber("high_slip", 0.9, "-", "the 45 kg threshold's slip level (L1360: 'a slip close to 90 %')")
         .above(0)
         .below(1);
@@ -114,43 +87,19 @@ struct PayloadEffect : study::Study {
     const desc::RoverDescription d = desc::applyDesignParameters(desc::readRoverDescription(rover_file),
                                                                  {{"wheel_omega_rad_s", p.number("omega")}});
     const terra::Soil soil = ch4::loadRoverSoil(soil_file, d);
-    const ch4::ClimbModel model = ch4::parseClimbModel(p.text("model"), "model");
-    ch4::RoverRunOptions o;
-    o.duration_s = p.number("duration");
+    const ch4::ClimbCurveSettings settings = ch4::climbCurveSettings(p);
     const double slope = p.number("slope_deg");
-    plan.sweep = opt::Sweep::grid({opt::texts("model", {ch4::climbModelName(model)}),
+    plan.sweep = opt::Sweep::grid({opt::texts("model", {ch4::climbModelName(settings.model)}),
                                    opt::numbers("payload_mass_kg", p.numbers("payload_masses")),
                                    opt::numbers("bogie_torque_Nm", p.numbers("bogie_torques")),
                                    opt::numbers("payload_x_m", p.numbers("payload_x"))});
-    plan.outputs = {"nfd_N",    "slip",    "climbed",    "slid_back",   "front_N", "middle_N",
-                    "rear_N",   "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
-    const double osc = p.number("oscillation_limit");
-    plan.evaluate = [d, soil, o, model, slope, osc](const opt::Point& x) -> opt::Outputs {
+    plan.outputs = ch4::climbOutputColumns();
+    plan.evaluate = [d, soil, settings, slope](const opt::Point& x) -> opt::Outputs {
       const desc::RoverDescription dx =
           desc::applyDesignParameters(d, {{"payload_mass_kg", x.number("payload_mass_kg")},
                                           {"payload_x_m", x.number("payload_x_m")},
                                           {"bogie_torque_Nm", x.number("bogie_torque_Nm")}});
-      // No quasi-static steady state with every wheel on the ground (a wheel
-      // lifting off) leaves its columns NaN (climbed 0, slid_back 0).
-      ch4::Climb qs;
-      try {
-        qs = ch4::climbQuasiStatic(dx, soil, slope);
-      } catch (const ComputationError&) {
-      }
-      const ch4::Climb c = model == ch4::ClimbModel::Dynamic ? ch4::climbDynamic(dx, soil, slope, o, osc) : qs;
-      return {{"nfd_N", c.nfd_sample_N},
-              {"slip", c.slip},
-              {"climbed", c.climbed ? 1.0 : 0.0},
-              {"slid_back", c.slid_back ? 1.0 : 0.0},
-              {"front_N", c.normal.front},
-              {"middle_N", c.normal.middle},
-              {"rear_N", c.normal.rear},
-              {"slip_oscillation", c.slip_oscillation},
-              {"run_failed", c.run_failed ? 1.0 : 0.0},
-              {"qs_nfd_N", qs.nfd_sample_N},
-              {"qs_slip", qs.slip},
-              {"qs_climbed", qs.climbed ? 1.0 : 0.0},
-              {"qs_slid_back", qs.slid_back ? 1.0 : 0.0}};
+      return ch4::climbOutputs(dx, soil, slope, settings);
     };
     return plan;
   }
@@ -158,48 +107,21 @@ struct PayloadEffect : study::Study {
   void report(study::Report& r) const override {
     const CsvTable& t = r.results();
     const std::size_t st = t.column("status"), mc = t.column("payload_mass_kg"), xc = t.column("payload_x_m"),
-                      tc = t.column("bogie_torque_Nm"), nc = t.column("nfd_N"), sc = t.column("slip"),
-                      qn = t.column("qs_nfd_N"), qsl = t.column("qs_slip");
+                      tc = t.column("bogie_torque_Nm");
     const std::string model = r.params().text("model");
-    // A curve is made of the steady climbs; a failed climb (slid back, tipped,
-    // no steady state) has no meaningful NFD-slip pair: counted, plotted at 1,
-    // and in the same-position comparison it counts as 100 % slip.
-    const std::size_t cc = t.column("climbed"), qcc = t.column("qs_climbed");
-    struct Curve {
-      std::vector<double> nfd, slip, qs_nfd, qs_slip, fail_nfd;
-      int failed = 0;
+    // In the same-position comparison a failed climb counts as 100 % slip.
+    struct Curve : ch4::ClimbCurve {
       std::map<std::pair<double, double>, double> at;  // (x, torque) -> slip, 1 for a failed climb
     };
     std::map<double, Curve> curves;
     for (const CsvRow& row : t.rows()) {
       if (row.fields[st] != "ok") continue;
       Curve& c = curves[t.numberOrNaN(row, mc)];
-      const double n = t.numberOrNaN(row, nc), s = t.numberOrNaN(row, sc);
-      const bool climbed = t.numberOrNaN(row, cc) == 1.0 && std::isfinite(n) && std::isfinite(s);
-      c.at[{t.numberOrNaN(row, xc), t.numberOrNaN(row, tc)}] = climbed ? s : 1.0;
-      if (climbed) {
-        c.nfd.push_back(n), c.slip.push_back(s);
-      } else {
-        ++c.failed;
-        if (std::isfinite(n)) c.fail_nfd.push_back(n);
-      }
-      const double qn_ = t.numberOrNaN(row, qn), qs_ = t.numberOrNaN(row, qsl);
-      if (t.numberOrNaN(row, qcc) == 1.0 && std::isfinite(qn_) && std::isfinite(qs_))
-        c.qs_nfd.push_back(qn_), c.qs_slip.push_back(qs_);
+      const bool steady = c.add(t, row);
+      c.at[{t.numberOrNaN(row, xc), t.numberOrNaN(row, tc)}] = steady ? c.slip.back() : 1.0;
     }
     std::vector<PlotSeries> series;
-    for (auto& [m, c] : curves) {
-      const std::string name = formatNumber(m) + " kg payload";
-      series.push_back({name + ", " + model, c.nfd, c.slip, "points"});
-      if (!c.fail_nfd.empty())
-        series.push_back({name + ", no steady climb", c.fail_nfd, std::vector<double>(c.fail_nfd.size(), 1.0), "points"});
-      std::vector<std::size_t> idx(c.qs_nfd.size());
-      for (std::size_t j = 0; j < idx.size(); ++j) idx[j] = j;
-      std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return c.qs_nfd[a] < c.qs_nfd[b]; });
-      PlotSeries q{name + ", quasi-static", {}, {}, "lines", 2};
-      for (std::size_t j : idx) q.x.push_back(c.qs_nfd[j]), q.y.push_back(c.qs_slip[j]);
-      series.push_back(q);
-    }
+    for (auto& [m, c] : curves) c.appendSeries(series, formatNumber(m) + " kg payload", model);
     r.plot("slip_vs_nfd", {"RCP climbing " + formatNumber(r.params().number("slope_deg")) + " deg of soil " +
                                r.params().text("soil") + ", two payloads (Fig. 4.36)",
                            "NFD [N]", "Slip [-] (failed climbs at 1)", series, "top left",
@@ -241,7 +163,7 @@ struct PayloadEffect : study::Study {
     rows.push_back(study::trendRow("heavier payload, higher slip at the same payload position", pairs > 0 && holds == pairs,
                                    std::to_string(holds) + " of " + std::to_string(pairs) + " positions where at least one climbs: slip(" +
                                        formatNumber(heavy) + " kg) >= slip(" + formatNumber(light) + " kg), a failed climb counting as 1 (" + from + "); L1354, L1360"));
-    const double bl = slopeOfFit(L.nfd, L.slip), bh = slopeOfFit(H.nfd, H.slip);
+    const double bl = ch4::leastSquaresSlope(L.nfd, L.slip), bh = ch4::leastSquaresSlope(H.nfd, H.slip);
     rows.push_back(study::trendRow("reducing the NFD matters more for the heavier rover", bh > bl,
                                    "least-squares slope of slip vs NFD [1/N]: " + formatNumber(light) + " kg " +
                                        formatNumber(bl) + ", " + formatNumber(heavy) + " kg " + formatNumber(bh) + " (" +

@@ -143,8 +143,9 @@ TEST(QuasiStaticRover, TooSteepASlopeIsAComputationError) {
   const RoverDescription d = rcp();
   try {
     solveQuasiStatic(d, scenarioOf(d, 40.0));
-    FAIL() << "expected a ComputationError";
-  } catch (const ComputationError& e) {
+    FAIL() << "expected a NoSteadyStateError";
+  } catch (const NoSteadyStateError& e) {
+    EXPECT_EQ(e.reason(), NoSteadyState::SlidesBack) << e.what();
     const std::string what = e.what();
     EXPECT_TRUE(what.find("slides back") != std::string::npos || what.find("cannot climb") != std::string::npos)
         << what;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "rover/core/Error.hpp"
+#include "rover/rovers/description/StaticWheelLoads.hpp"
 #include "rover/terramechanics/NormalForceDispersion.hpp"
 
 namespace rover::study::chapter4 {
@@ -15,47 +16,6 @@ namespace qs = rover::quasistatic;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-// The observative contact force of wheel k is N_k y + F_k x with
-// F_k = c_k N_k + f_k (c: equal-friction coefficient, f: given share).
-struct Tangential {
-  std::vector<double> c, f;
-};
-
-// Virtual-work row of a rotation about u through p of the bodies with in[b]:
-// the wheel coefficients of N_k in `row`, the known moment returned.
-double observativeRow(const RoverDescription& d, const std::vector<bool>& in, const Vec3& p, const Vec3& u,
-                      const Vec3& g_W, const Tangential& tg, double t, Eigen::Ref<Eigen::RowVectorXd> row) {
-  const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY();
-  auto momentOf = [&](const Vec3& point, const Vec3& force) { return u.dot((point - p).cross(force)); };
-  double known = 0.0;
-  for (std::size_t k = 0; k < d.wheels.size(); ++k) {
-    const auto ki = static_cast<Eigen::Index>(k);
-    row(ki) = 0.0;
-    if (!in[static_cast<std::size_t>(d.wheels[k].body)]) continue;
-    const Vec3 c = d.contactPoint(static_cast<int>(k));
-    row(ki) = momentOf(c, y) + tg.c[k] * momentOf(c, x);
-    known += tg.f[k] * momentOf(c, x);
-  }
-  for (std::size_t b = 0; b < d.bodies.size(); ++b)
-    if (in[b]) known += momentOf(d.bodies[b].com_W, d.bodies[b].mass * g_W);
-  for (const Payload& pl : d.payloads)
-    if (in[static_cast<std::size_t>(pl.at.body)]) known += momentOf(pl.at.point_W, pl.mass * g_W);
-  for (const InternalTorque& it : d.internal_torques) {
-    const double T = it.torque * it.shape.value(t);
-    const bool in1 = in[static_cast<std::size_t>(it.body_1)], in2 = in[static_cast<std::size_t>(it.body_2)];
-    if (in2 && !in1) known += T * u.dot(it.axis_W);
-    if (in1 && !in2) known -= T * u.dot(it.axis_W);
-  }
-  for (const Actuator& a : d.actuators) {
-    const Vec3 e = (a.p2.point_W - a.p1.point_W).normalized();
-    const double F = a.force * a.shape.value(t);
-    const bool in1 = in[static_cast<std::size_t>(a.p1.body)], in2 = in[static_cast<std::size_t>(a.p2.body)];
-    if (in2 && !in1) known += momentOf(a.p2.point_W, F * e);
-    if (in1 && !in2) known += momentOf(a.p1.point_W, -F * e);
-  }
-  return known;
-}
 
 }  // namespace
 
@@ -280,99 +240,32 @@ RoverDescription torqueDrivenDescription(const RoverDescription& desc, const std
 
 ObservativeLoads observativeLoads(const RoverDescription& d, double slope_deg, double g, const std::vector<double>& shares,
                                   double t) {
-  const auto n = static_cast<Eigen::Index>(d.wheels.size());
-  if (n == 0) throw ComputationError("observative loads of '" + d.name + "': the rover has no wheels");
+  if (d.wheels.empty()) throw ComputationError("observative loads of '" + d.name + "': the rover has no wheels");
   if (!shares.empty() && shares.size() != d.wheels.size())
     throw InputError("observative loads: " + std::to_string(shares.size()) + " shares for " +
                      std::to_string(d.wheels.size()) + " wheels");
+  // The observative contact force of wheel k is N_k y + F_k x with
+  // F_k = c_k N_k + f_k: an equal friction coefficient c (no shares) or the
+  // given shares f of the downhill weight.
   const double a = slope_deg * kPi / 180.0;
-  const Vec3 g_W(-g * std::sin(a), -g * std::cos(a), 0.0);
   const double W = d.totalMass() * g;
-  Tangential tg;
-  tg.c.assign(d.wheels.size(), shares.empty() ? std::tan(a) : 0.0);
-  tg.f.assign(d.wheels.size(), 0.0);
-  if (!shares.empty())
-    for (std::size_t k = 0; k < shares.size(); ++k) tg.f[k] = shares[k] * W * std::sin(a);
-  // Rigid in statics: locked or lock-motored joints, and the wheel spin
-  // joints (the motor holds the tangential force's moment F_k r_k).
-  std::vector<bool> rigid(d.joints.size(), false);
-  for (const Lock& l : d.locks) rigid[static_cast<std::size_t>(l.joint)] = true;
-  for (const Motor& m : d.motors)
-    if (m.kind == Motor::Kind::Lock) rigid[static_cast<std::size_t>(m.joint)] = true;
-  for (const Wheel& w : d.wheels) rigid[static_cast<std::size_t>(w.joint)] = true;
-  std::vector<bool> in_differential(d.joints.size(), false);
-  for (const Differential& df : d.differentials) {
-    in_differential[static_cast<std::size_t>(df.left_joint)] = true;
-    in_differential[static_cast<std::size_t>(df.right_joint)] = true;
-  }
-  const auto sub = d.subtrees();
-  std::vector<Eigen::RowVectorXd> rows;
-  std::vector<double> rhs;
-  for (std::size_t j = 0; j < d.joints.size(); ++j) {
-    const Joint& jt = d.joints[j];
-    if (rigid[j] || jt.type == JointType::Fixed || jt.type == JointType::Free || in_differential[j]) continue;
-    if (jt.type != JointType::Revolute)
-      throw ComputationError("observative loads of '" + d.name + "': passive " + toString(jt.type) + " joint '" +
-                             jt.name + "' is not handled (passive revolute joints only)");
-    Eigen::RowVectorXd row(n);
-    const double known = observativeRow(d, sub[static_cast<std::size_t>(jt.child)], jt.point_W, jt.axis_W, g_W, tg, t, row);
-    rows.push_back(row);
-    rhs.push_back(-known);
-  }
-  for (const Differential& df : d.differentials) {
-    const Joint& jl = d.joints[static_cast<std::size_t>(df.left_joint)];
-    const Joint& jr = d.joints[static_cast<std::size_t>(df.right_joint)];
-    Eigen::RowVectorXd rl(n), rr(n);
-    const double kl = observativeRow(d, sub[static_cast<std::size_t>(df.left)], jl.point_W, df.axis_W, g_W, tg, t, rl);
-    const double kr = observativeRow(d, sub[static_cast<std::size_t>(df.right)], jr.point_W, df.axis_W, g_W, tg, t, rr);
-    rows.push_back(rl - rr);
-    rhs.push_back(-(kl - kr));
-  }
-  // The whole rover: force along y, moments about x and z through the origin
-  // (internal torques and actuators cancel; the force along x holds by
-  // construction of F_k, the moment about y is what steering would carry).
-  for (const int axis : {0, 2}) {
-    const Vec3 u = Vec3::Unit(axis);
-    Eigen::RowVectorXd row(n);
-    double known = 0.0;
-    const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY();
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const Vec3 c = d.contactPoint(static_cast<int>(k));
-      row(k) = u.dot(c.cross(y)) + tg.c[static_cast<std::size_t>(k)] * u.dot(c.cross(x));
-      known += tg.f[static_cast<std::size_t>(k)] * u.dot(c.cross(x));
-    }
-    known += u.dot(d.centreOfMass().cross(d.totalMass() * g_W));
-    rows.push_back(row);
-    rhs.push_back(-known);
-  }
-  {
-    Eigen::RowVectorXd fy = Eigen::RowVectorXd::Ones(n);
-    rows.push_back(fy);
-    rhs.push_back(W * std::cos(a));
-  }
-  if (static_cast<Eigen::Index>(rows.size()) != n)
-    throw ComputationError("observative loads of '" + d.name + "': not statically determinate (" + std::to_string(n) +
-                           " wheel loads, " + std::to_string(rows.size()) + " equations)");
-  Eigen::MatrixXd A(n, n);
-  Eigen::VectorXd b(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    A.row(i) = rows[static_cast<std::size_t>(i)];
-    b(i) = rhs[static_cast<std::size_t>(i)];
-  }
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  if (lu.rank() < n)
-    throw ComputationError("observative loads of '" + d.name + "': the equilibrium equations are singular");
-  const Eigen::VectorXd N = lu.solve(b);
+  StaticLoadCase lc;
+  lc.gravity_W = Vec3(-g * std::sin(a), -g * std::cos(a), 0.0);
+  lc.t = t;
+  lc.friction.assign(d.wheels.size(), shares.empty() ? std::tan(a) : 0.0);
+  lc.tangential_N.assign(d.wheels.size(), 0.0);
+  for (std::size_t k = 0; k < shares.size(); ++k) lc.tangential_N[k] = shares[k] * W * std::sin(a);
+  const WheelLoads loads = staticWheelLoads(d, lc);
   ObservativeLoads out;
   out.weight_N = W;
-  out.residual = (A * N - b).cwiseAbs().maxCoeff();
+  out.residual = loads.residual_N;
   out.min_normal_N = std::numeric_limits<double>::infinity();
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const auto ks = static_cast<std::size_t>(k);
-    out.normal_N.push_back(N(k));
-    out.tangential_N.push_back(tg.c[ks] * N(k) + tg.f[ks]);
-    out.friction.push_back(N(k) > 0.0 ? out.tangential_N.back() / N(k) : std::numeric_limits<double>::infinity());
-    out.min_normal_N = std::min(out.min_normal_N, N(k));
+  for (std::size_t k = 0; k < d.wheels.size(); ++k) {
+    const double N = loads.normal_N[k];
+    out.normal_N.push_back(N);
+    out.tangential_N.push_back(lc.friction[k] * N + lc.tangential_N[k]);
+    out.friction.push_back(N > 0.0 ? out.tangential_N.back() / N : std::numeric_limits<double>::infinity());
+    out.min_normal_N = std::min(out.min_normal_N, N);
     out.max_friction = std::max(out.max_friction, out.friction.back());
   }
   out.nfd_sample_N = terra::normalForceDispersion(out.normal_N, terra::DispersionForm::Sample);

@@ -888,7 +888,8 @@ QuasiStaticResult Problem::solve() {
         } catch (const Error&) {
         }
         if (std::isfinite(dbp) && dbp < 0.0)
-          throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " +
+          throw NoSteadyStateError(NoSteadyState::SlidesBack,
+                                   "quasi-static rover '" + d_.name + "': no steady state on a " +
                                  formatNumber(s_.slope_deg) + " deg slope: the rover cannot climb (drawbar pull at "
                                  "99.9 % slip " + formatNumber(dbp) + " N < 0, it slides back)");
       }
@@ -904,30 +905,34 @@ QuasiStaticResult Problem::solve() {
       for (std::size_t k = 0; k < nw_; ++k) {
         const double N = soil.reading(static_cast<int>(k)).forces.normal;
         if (!(N > 1e-3 * weight_))
-          throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " +
+          throw NoSteadyStateError(NoSteadyState::LiftOff,
+                                   "quasi-static rover '" + d_.name + "': no steady state on a " +
                                  formatNumber(s_.slope_deg) + " deg slope: wheel '" + d_.wheels[k].name +
                                  "' lifts off (Newton stalled with its normal force at " + formatNumber(N) + " N)");
       }
       Eigen::Index worst = 0;
       R.cwiseAbs().maxCoeff(&worst);
       if (V_free_ && equations_[static_cast<std::size_t>(worst)] == m_x_ && R(worst) < 0.0)
-        throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " +
+        throw NoSteadyStateError(NoSteadyState::SlidesBack,
+                                 "quasi-static rover '" + d_.name + "': no steady state on a " +
                                formatNumber(s_.slope_deg) + " deg slope: the rover cannot climb (Newton stalled at " +
                                formatNumber(report(x, it, residual).rover_slip) + " slip with a net force of " +
                                formatNumber(R(worst) * weight_) + " N along the travel: the traction saturates)");
     }
-    throw ComputationError("quasi-static rover '" + d_.name + "': Newton did not converge in " + std::to_string(it) +
+    throw NoSteadyStateError(NoSteadyState::NoConvergence,
+                             "quasi-static rover '" + d_.name + "': Newton did not converge in " + std::to_string(it) +
                            " iterations (scaled residual " + formatNumber(residual) + ")");
   }
   QuasiStaticResult out = report(x, it, residual);
   out.residual_history = history;
   for (const QuasiStaticWheel& w : out.wheels)
     if (!(w.normal_N > 1e-6 * weight_) || !(w.sinkage_m > 0.0))
-      throw ComputationError("quasi-static rover '" + d_.name + "': no steady state: wheel '" + w.name +
+      throw NoSteadyStateError(NoSteadyState::LiftOff, "quasi-static rover '" + d_.name + "': no steady state: wheel '" + w.name +
                              "' lifts off (normal force " + formatNumber(w.normal_N) + " N)");
   const double rim = wheelRimSpeed(x);
   if (V_free_ && rim > 1e-4 && !(x.V > 0.0))
-    throw ComputationError("quasi-static rover '" + d_.name + "': no steady state on a " + formatNumber(s_.slope_deg) +
+    throw NoSteadyStateError(NoSteadyState::SlidesBack,
+                             "quasi-static rover '" + d_.name + "': no steady state on a " + formatNumber(s_.slope_deg) +
                            " deg slope: the rover slides back (V = " + formatNumber(x.V) + " m/s with the wheels "
                            "driving forward)");
   return out;

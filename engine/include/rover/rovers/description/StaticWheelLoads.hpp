@@ -31,6 +31,16 @@
 /// otherwise ComputationError (e.g. a rigid four-wheeled chassis: 4
 /// unknowns, 3 equations).
 /// Cost: one dense solve of size (number of wheels); microseconds.
+///
+/// The general case (StaticLoadCase) is the same mechanism in the frame of a
+/// plane slope (x along the travel, y normal to the plane): gravity g_W of
+/// any direction and, at each contact, a tangential force along x
+/// F_k = c_k N_k + f_k besides N_k y (the observative model of Section 3.3
+/// on a slope: c_k an equal friction coefficient, f_k a given share of the
+/// downhill weight). Every moment above gains the terms of g_W and F_k; the
+/// whole-rover equations become sum N_k = -m g_W.y and the moments about
+/// x and z through the origin (the force along x holds by the choice of
+/// F_k, the moment about y is what the steering would carry).
 
 #include <string>
 #include <vector>
@@ -46,9 +56,20 @@ struct WheelLoads {
   double residual_N = 0.0;          ///< max |equation residual| [N or N m], a solver check
 };
 
+/// The loads of the general case (file comment).
+struct StaticLoadCase {
+  Vec3 gravity_W = Vec3(0.0, -9.81, 0.0);  ///< in the frame of the plane [m/s^2]
+  std::vector<double> friction;            ///< c_k per wheel, or empty (0) [-]
+  std::vector<double> tangential_N;        ///< f_k per wheel, or empty (0) [N]
+  double t = 0.0;                          ///< time of the internal-torque and actuator shapes [s]
+};
+
 /// Loads at time t of the internal-torque and actuator shapes (default 0).
 /// `gravity` > 0 [m/s^2].
 WheelLoads staticWheelLoads(const RoverDescription& desc, double gravity, double t = 0.0);
+/// The general case; `weight_N` is m |g_W|. InputError when friction or
+/// tangential_N is neither empty nor one per wheel.
+WheelLoads staticWheelLoads(const RoverDescription& desc, const StaticLoadCase& load_case);
 
 /// Normal-force dispersion of the loads, sample standard deviation over the
 /// wheels (1/(p-1): THESIS_CH4 A1, the normalization the thesis's reported

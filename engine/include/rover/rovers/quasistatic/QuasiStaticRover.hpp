@@ -76,6 +76,7 @@
 #include <string>
 #include <vector>
 
+#include "rover/core/Error.hpp"
 #include "rover/rovers/description/RoverDescription.hpp"
 #include "rover/terramechanics/Soil.hpp"
 #include "rover/terramechanics/WongReeceWheel.hpp"
@@ -150,7 +151,27 @@ struct QuasiStaticResult {
   std::string method;     ///< one line: what was solved
 };
 
-/// The steady state (file comment). InputError / ComputationError as there.
+/// Why a scenario has no quasi-static steady state.
+enum class NoSteadyState {
+  SlidesBack,     ///< the rover cannot climb: V <= 0, or the traction saturates
+  LiftOff,        ///< a wheel leaves the ground: the suspension has no equilibrium on all wheels
+  NoConvergence,  ///< Newton did not converge for another reason
+};
+
+/// The ComputationError of solveQuasiStatic() when there is no steady state;
+/// `reason()` lets a study tell a failed climb (a result) from a failed
+/// solve without reading the message.
+class NoSteadyStateError : public ComputationError {
+ public:
+  NoSteadyStateError(NoSteadyState reason, const std::string& what) : ComputationError(what), reason_(reason) {}
+  NoSteadyState reason() const { return reason_; }
+
+ private:
+  NoSteadyState reason_;
+};
+
+/// The steady state (file comment). InputError / ComputationError as there;
+/// no steady state is a NoSteadyStateError.
 QuasiStaticResult solveQuasiStatic(const description::RoverDescription& desc, const QuasiStaticScenario& scenario);
 
 }  // namespace rover::quasistatic

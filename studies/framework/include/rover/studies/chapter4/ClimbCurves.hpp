@@ -23,8 +23,11 @@
 #include <vector>
 
 #include "rover/core/Csv.hpp"
+#include "rover/core/Plot.hpp"
+#include "rover/optimize/sweep/ResultFile.hpp"
 #include "rover/rovers/description/RoverDescription.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/studies/Parameters.hpp"
 #include "rover/studies/chapter4/RoverRuns.hpp"
 #include "rover/terramechanics/Soil.hpp"
 
@@ -77,6 +80,54 @@ Climb climbQuasiStatic(const description::RoverDescription& desc, const terra::S
 /// and the first point at or above it. NaN when no point reaches the level
 /// or the first point already does (no crossing inside the range).
 double firstCrossing(std::vector<double> nfd, std::vector<double> slip, double level);
+
+/// Least-squares slope of y on x: the slip's sensitivity to the NFD that the
+/// Section 4.10 trends compare (NaN with fewer than two distinct x).
+double leastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y);
+
+// ---------------------------------------------------------------- the
+// slip-vs-NFD curve studies (kphi_effect, payload_effect) share their way of
+// varying the NFD, their models and their per-point outputs.
+
+/// Declares `omega`, `payload_x`, `bogie_torques`, `model`, `duration` and
+/// `oscillation_limit`. `bogie_torque_why` ends the bogie_torques
+/// description: why the study varies the NFD a second way.
+void declareClimbCurveParameters(Parameters& p, const std::string& bogie_torque_why);
+
+/// What each point of a curve study runs.
+struct ClimbCurveSettings {
+  ClimbModel model = ClimbModel::Dynamic;  ///< the primary model
+  RoverRunOptions options;                 ///< dynamic runs
+  double oscillation_limit = 0.1;          ///< see climbDynamic
+};
+/// From the parameters declareClimbCurveParameters() declared.
+ClimbCurveSettings climbCurveSettings(const Parameters& p);
+
+/// The columns climbOutputs() writes, in order.
+std::vector<std::string> climbOutputColumns();
+/// One point: the primary model's climb and, beside it, the quasi-static
+/// steady state (qs_* columns; NaN with climbed 0 where the quasi-static model
+/// has no steady state with every wheel on the ground).
+opt::Outputs climbOutputs(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
+                          const ClimbCurveSettings& settings);
+
+/// A slip-vs-NFD curve read back from results.csv: the steady climbs of the
+/// primary model and of the quasi-static one. A failed climb (slid back,
+/// tipped, no steady state) has no meaningful NFD-slip pair: it is counted
+/// and plotted at slip 1.
+struct ClimbCurve {
+  std::vector<double> nfd, slip;        ///< primary model, steady climbs
+  std::vector<double> qs_nfd, qs_slip;  ///< quasi-static, steady climbs
+  std::vector<double> fail_nfd;         ///< primary model, failed climbs with a finite NFD
+  int failed = 0;                       ///< primary model, failed climbs
+
+  /// Adds one row of a table with climbOutputColumns(); returns whether the
+  /// primary model's climb is steady (its slip then is slip.back()).
+  bool add(const CsvTable& t, const CsvRow& row);
+  /// The primary points, the failed climbs at 1 and the quasi-static curve
+  /// as a line in NFD order, titled `name` + the model.
+  void appendSeries(std::vector<PlotSeries>& series, const std::string& name, const std::string& model) const;
+};
 
 
 }  // namespace rover::study::chapter4
