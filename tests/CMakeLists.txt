@@ -29,6 +29,7 @@ set(ROVER_UNITY_SKIP
   optimize/LoadQuasiStaticCurveTest.cpp
   optimize/MultipassOptimumTest.cpp
   rovers/DescriptionFileTest.cpp
+  rovers/JointStopRcpTest.cpp
   rovers/DescriptionParametersTest.cpp
   rovers/RoverBuilderTest.cpp
   rovers/PlanarRoverFileTest.cpp

@@ -136,6 +136,14 @@ json describe(const RoverDescription& d, const RoverModel& m) {
     json e{{"name", j.name}, {"type", toString(j.type)}, {"body_a", name(j.parent)}, {"body_b", name(j.child)}};
     e["point_m"] = j.type == JointType::Free ? json(nullptr) : vec(j.point_W);
     e["axis"] = (j.type == JointType::Free || j.type == JointType::Spherical) ? json(nullptr) : vec(j.axis_W);
+    if (j.stop) {
+      constexpr double deg = 180.0 / 3.14159265358979323846;
+      // Back to the file's degrees (rounded off the radian round trip's last bit).
+      auto inDeg = [&](double rad) { return std::round(rad * deg * 1e9) / 1e9; };
+      e["limits_deg"] = json::array({inDeg(j.stop->lower), inDeg(j.stop->upper)});
+      e["stop_stiffness_Nm_per_rad"] = j.stop->stiffness;
+      e["stop_damping_Nms_per_rad2"] = j.stop->damping;
+    }
     out["joints"].push_back(e);
   }
   for (std::size_t k = 0; k < d.wheels.size(); ++k) {
@@ -297,6 +305,10 @@ int main(int argc, char** argv) {
       for (const char* q : {"body_x_m", "body_y_m", "body_z_m", "body_e1", "body_e2", "body_e3", "body_e0",
                             "rover_slip", "drawbar_pull_N", "nfd_N"})
         head.emplace_back(q);
+      // Joint stops (limits_deg), in joint order: angle, penetration, torque.
+      for (const Joint& j : d.joints)
+        if (j.stop)
+          for (const char* q : {"angle_rad", "penetration_rad", "stop_torque_Nm"}) head.push_back(j.name + "." + q);
       writeCsvRow(f.stream(), head);
       std::vector<std::string> row;
       for (const Sample& x : r.history) {
@@ -309,6 +321,8 @@ int main(int argc, char** argv) {
         for (double v : {x.position.x(), x.position.y(), x.position.z(), x.orientation.x(), x.orientation.y(),
                          x.orientation.z(), x.orientation.w(), x.rover_slip, x.drawbar_pull, x.nfd_sample})
           row.push_back(formatNumber(v));
+        for (const auto& sp : x.stops)
+          for (double v : {sp.angle, sp.penetration, sp.torque}) row.push_back(formatNumber(v));
         writeCsvRow(f.stream(), row);
       }
       f.commit();

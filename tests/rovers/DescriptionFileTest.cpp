@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "DescriptionTestSupport.hpp"
@@ -389,4 +390,45 @@ TEST(DescriptionFiles, RoverDescribeExitsTwoOnBadInput) {
   const int status2 = std::system(cmd2.c_str());
   ASSERT_TRUE(WIFEXITED(status2));
   EXPECT_EQ(WEXITSTATUS(status2), 2);
+}
+
+// Joint limits on a revolute joint: read in radians; every fault names the
+// field and its line (lo >= hi, non-finite, a non-revolute joint, the design
+// pose outside the limits, a non-positive stiffness, a negative damping).
+TEST(DescriptionFiles, JointLimitsReadAndRefuseBadValues) {
+  const std::string axis = "axis = [1.0, 0.0, 0.0]\n";
+  auto withStop = [&](const std::string& fields) { return replaced(kTiny, axis, axis + fields); };
+  const RoverDescription d = parseRoverDescription(
+      withStop("limits_deg = [-20.0, 10.0]\nstop_stiffness = 5000.0\nstop_damping = 300.0\n"), "tiny.toml");
+  const Joint& bogie = d.joints[1];
+  ASSERT_EQ(bogie.name, "bogie");
+  ASSERT_TRUE(bogie.stop.has_value());
+  EXPECT_NEAR(bogie.stop->lower, -20.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(bogie.stop->upper, 10.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(bogie.stop->stiffness, 5000.0);
+  EXPECT_EQ(bogie.stop->damping, 300.0);
+  EXPECT_FALSE(d.joints[0].stop.has_value());
+  const RoverDescription undamped =
+      parseRoverDescription(withStop("limits_deg = [0.0, 10.0]\nstop_stiffness = 5000.0\n"), "tiny.toml");
+  EXPECT_EQ(undamped.joints[1].stop->damping, 0.0);  // optional, design pose at a limit allowed
+
+  const std::string k = "stop_stiffness = 5000.0\n";
+  expectFailure(withStop("limits_deg = [10.0, -10.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "lower limit");
+  expectFailure(withStop("limits_deg = [5.0, 5.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "lower limit");
+  expectFailure(withStop("limits_deg = [nan, 10.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "finite");
+  expectFailure(withStop("limits_deg = [-10.0, inf]\n" + k), "limits_deg", "joints.bogie.limits_deg", "finite");
+  expectFailure(withStop("limits_deg = [5.0, 10.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "design pose");
+  expectFailure(withStop("limits_deg = [-200.0, 10.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "180");
+  expectFailure(withStop("limits_deg = [-10.0]\n" + k), "limits_deg", "joints.bogie.limits_deg", "2 numbers");
+  expectFailure(withStop("limits_deg = [-10.0, 10.0]\nstop_stiffness = 0.0\n"), "stop_stiffness",
+                "joints.bogie.stop_stiffness", "> 0");
+  expectFailure(withStop("limits_deg = [-10.0, 10.0]\nstop_stiffness = -3.0\n"), "stop_stiffness",
+                "joints.bogie.stop_stiffness", "> 0");
+  expectFailure(withStop("limits_deg = [-10.0, 10.0]\nstop_stiffness = nan\n"), "stop_stiffness",
+                "joints.bogie.stop_stiffness", "finite");
+  expectFailure(withStop("limits_deg = [-10.0, 10.0]\n" + k + "stop_damping = -1.0\n"), "stop_damping",
+                "joints.bogie.stop_damping", ">= 0");
+  const std::string free = "type = \"free\"\n";
+  expectFailure(replaced(kTiny, free, free + "limits_deg = [-10.0, 10.0]\n" + k), "limits_deg",
+                "joints.root.limits_deg", "revolute");
 }

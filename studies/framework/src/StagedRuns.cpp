@@ -137,7 +137,7 @@ std::vector<std::string> stagedOutputs() {
           "slip",          "slip_front",    "slip_middle",  "slip_rear",       "front_N",         "middle_N",
           "rear_N",        "min_normal_N",  "front_sinkage_m", "pitch_deg",    "valid",           "drawbar_pull_N",  "wheel_dbp_sum_N",
           "qs_ok",         "qs_nfd_N",      "qs_slip",      "qs_front_N",      "qs_middle_N",     "qs_rear_N",
-          "qs_drawbar_pull_N"};
+          "qs_drawbar_pull_N", "stops_engaged", "stop_torque_Nm"};
 }
 
 opt::Sweep stagedSweep(const std::vector<StagedScenario>& scenarios, double history_interval_s) {
@@ -223,8 +223,34 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       set("pitch_deg", count ? pitch / count : kNaN);
       // A steady state of the rover driving on its six wheels: the window
       // criterion met, every wheel on the ground, the body not tipped over
-      // (the model has no bogie joint stops and no body-ground contact).
+      // (the model has no body-ground contact).
       set("valid", st.mean.reached && st.wheels_loaded && count && std::abs(pitch / count) < kMaxPitchDeg ? 1.0 : 0.0);
+      // Joint stops (rcp.toml's bogie limits): how many sit on a stop over
+      // the averaging span (mean penetration > 0) and the largest mean |stop
+      // torque|. A valid stage with a bogie on its stop is a state of the
+      // rover with that bogie rigid against the body, not the free bogie the
+      // thesis's runs assume.
+      {
+        std::vector<double> pen, torque;
+        int m = 0;
+        for (const Sample& s : run.sim.history)
+          if (s.t >= st.mean.from_s - 1e-9 && s.t <= st.mean.to_s + 1e-9) {
+            pen.resize(s.stops.size(), 0.0);
+            torque.resize(s.stops.size(), 0.0);
+            for (std::size_t j = 0; j < s.stops.size(); ++j) {
+              pen[j] += s.stops[j].penetration;
+              torque[j] += s.stops[j].torque;
+            }
+            ++m;
+          }
+        double engaged = 0.0, largest = 0.0;
+        for (std::size_t j = 0; j < pen.size(); ++j) {
+          if (pen[j] > 0.0) engaged += 1.0;
+          largest = std::max(largest, std::abs(torque[j]) / m);
+        }
+        set("stops_engaged", engaged);
+        set("stop_torque_Nm", largest);
+      }
       if (sc.quasi_static) {
         set("qs_ok", st.qs_ok ? 1.0 : 0.0);
         if (st.qs_ok) {
@@ -251,6 +277,13 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       wheelColumns(best->wheels);
       set("pitch_deg", pitchDeg(best->orientation));
       if (drawbar) set("drawbar_pull_N", best->drawbar_pull);
+      double engaged = 0.0, largest = 0.0;
+      for (const auto& sp : best->stops) {
+        if (sp.penetration > 0.0) engaged += 1.0;
+        largest = std::max(largest, std::abs(sp.torque));
+      }
+      set("stops_engaged", engaged);
+      set("stop_torque_Nm", largest);
     }
     opt::Outputs o;
     for (std::size_t c = 0; c < cols.size(); ++c) o.emplace_back(cols[c], v[c]);

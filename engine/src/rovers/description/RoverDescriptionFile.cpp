@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -346,6 +347,32 @@ void readWheels(const Reader& r, const toml::table& root, RoverDescription& d, s
   });
 }
 
+// Angle stops on a revolute joint: limits_deg = [lo, hi] (degrees, the
+// angle of the child relative to the parent, zero at the design pose),
+// stop_stiffness [N m/rad] > 0 with it, stop_damping [N m s/rad^2] >= 0
+// (optional, 0). The design pose (angle 0) must lie in [lo, hi]; |lo|, |hi|
+// < 180 (the engine's angle is wrapped to (-180, 180]).
+void readJointStop(const Reader& r, const toml::table& t, const std::string& p, int line, Joint& j) {
+  const bool any = t.get("limits_deg") || t.get("stop_stiffness") || t.get("stop_damping");
+  if (!any) return;
+  const char* first = t.get("limits_deg") ? "limits_deg" : t.get("stop_stiffness") ? "stop_stiffness" : "stop_damping";
+  r.f().require(j.type == JointType::Revolute, t, p, first, "angle stops need a revolute joint");
+  const auto lim = r.numbers(t, p, "limits_deg", line, 2);
+  r.f().require(lim[0] < lim[1], t, p, "limits_deg",
+                "lower limit must be < upper limit, got [" + num(lim[0]) + ", " + num(lim[1]) + "]");
+  r.f().require(lim[0] > -180.0 && lim[1] < 180.0, t, p, "limits_deg", "limits must lie within (-180, 180) deg");
+  r.f().require(lim[0] <= 0.0 && lim[1] >= 0.0, t, p, "limits_deg",
+                "the design pose (angle 0) must lie within the limits, got [" + num(lim[0]) + ", " + num(lim[1]) +
+                    "]");
+  JointStop s;
+  s.lower = lim[0] * std::numbers::pi / 180.0;
+  s.upper = lim[1] * std::numbers::pi / 180.0;
+  s.stiffness = r.positive(t, p, "stop_stiffness", line);
+  s.damping = r.optNumber(t, p, "stop_damping", 0.0);
+  r.f().require(s.damping >= 0.0, t, p, "stop_damping", "must be >= 0, got " + num(s.damping));
+  j.stop = s;
+}
+
 void readJoints(const Reader& r, const toml::table& root, RoverDescription& d) {
   std::set<std::string> names;
   const auto entries = r.entries(root, "joints");
@@ -371,6 +398,7 @@ void readJoints(const Reader& r, const toml::table& root, RoverDescription& d) {
     std::set<std::string> known = {"name", "type", "parent", "child"};
     if (has_point) known.insert("point");
     if (has_axis) known.insert("axis");
+    known.insert({"limits_deg", "stop_stiffness", "stop_damping"});  // checked below: revolute only
     r.f().rejectUnknown(t, p, known);
     j.parent = bodyRef(r, d, t, p, "parent", line, true);
     j.child = bodyRef(r, d, t, p, "child", line, false);
@@ -379,6 +407,7 @@ void readJoints(const Reader& r, const toml::table& root, RoverDescription& d) {
       r.f().require(j.parent == kGround, t, p, "parent", "a free joint joins a body to the ground");
     if (has_point) j.point_W = r.vec3(t, p, "point", line);
     if (has_axis) j.axis_W = r.unitAxis(t, p, "axis", line);
+    readJointStop(r, t, p, line, j);
     d.joints.push_back(std::move(j));
   }
 }

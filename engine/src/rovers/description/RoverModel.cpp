@@ -5,6 +5,7 @@
 
 #include "rover/core/Error.hpp"
 #include "rover/multibody/Motors.hpp"
+#include "rover/multibody/RevoluteStop.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
 namespace rover::description {
@@ -343,6 +344,19 @@ RoverModel buildRoverModel(const RoverDescription& d, const BuildOptions& o) {
       return Fmax > 0.0 ? std::clamp(f, -Fmax, Fmax) : f;
     });
     sys.addForce(std::move(act));
+  }
+  // Joint limits. The joint was built with the child as body i and the axis
+  // reversed, so RevoluteStop's angle is the child's relative to the parent
+  // about the file's axis, zero at the design pose: the file's limits apply
+  // as written.
+  for (std::size_t k = 0; k < d.joints.size(); ++k) {
+    const Joint& j = d.joints[k];
+    if (!j.stop) {
+      out.joint_stop.emplace_back();
+      continue;
+    }
+    out.joint_stop.emplace_back(mbd::addRevoluteStop(sys, j.name + " stop", *out.joint[k], j.stop->lower,
+                                                     j.stop->upper, j.stop->stiffness, j.stop->damping));
   }
   sys.finalize();
   return out;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "rover/core/Error.hpp"
+#include "rover/multibody/RevoluteStop.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
 namespace rover::description {
@@ -180,6 +181,11 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
     x.rover_slip = std::abs(omega_r) > kStillSpeed ? 1.0 - v / omega_r : 0.0;
     if (m.drive) x.drawbar_pull = -sim.lambda()[sys.constraintRow(*m.drive)];
     x.nfd_sample = sampleStd(N, true);
+    for (const auto& f : m.joint_stop)
+      if (f) {
+        const auto& sd = data.forceData<mbd::RevoluteStop::Data>(*f);
+        x.stops.push_back({sd.angle, sd.penetration, sd.torque});
+      }
     r.history.push_back(std::move(x));
   };
 

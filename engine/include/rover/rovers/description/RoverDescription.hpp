@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -91,6 +92,17 @@ const char* toString(JointType type);
 ///   spherical  about point_W (3)
 ///   planar     child moves in the plane through point_W normal to axis_W and
 ///              turns about axis_W (3)
+/// Unilateral angle stops on a revolute joint (mbd::RevoluteStop): zero
+/// torque for a joint angle in [lower, upper] (the angle of the child
+/// relative to the parent about axis_W, zero at the design pose), past it
+/// T = k delta + c delta delta_dot pushing back (Hunt-Crossley, never pulling).
+struct JointStop {
+  double lower = 0.0;      ///< [rad], file: limits_deg[0]
+  double upper = 0.0;      ///< [rad], file: limits_deg[1]
+  double stiffness = 0.0;  ///< k [N m/rad] > 0
+  double damping = 0.0;    ///< c [N m s/rad^2] >= 0
+};
+
 struct Joint {
   std::string name;
   JointType type = JointType::Revolute;
@@ -98,6 +110,7 @@ struct Joint {
   int child = 0;
   Vec3 point_W = Vec3::Zero();
   Vec3 axis_W = Vec3::UnitZ();  ///< unit (revolute, prismatic, planar)
+  std::optional<JointStop> stop;  ///< revolute only
   int line = 0;
 };
 

@@ -32,7 +32,10 @@
 ///   gravity     Gravity; internal torques: ShapedTorquePair (+T s(t) u on
 ///               body_2, -T s(t) u on body_1, u fixed in body_1); actuators:
 ///               LinearActuator with the law F s(t), clamped to force_max
-///               (stroke ends are not enforced).
+///               (stroke ends are not enforced); joint limits
+///               (`limits_deg`): mbd::RevoluteStop on the revolute joint,
+///               whose angle and signed torque are the child's relative to
+///               the parent about the file's axis (0 equations).
 /// Terrain. Flat ground is y = 0. A slope of angle a is modelled in the slope
 /// frame: the ground stays y = 0 and gravity is tilted,
 /// g_W = g (-sin a d - cos a y) with d the direction of travel, so the rover
@@ -140,6 +143,8 @@ struct RoverModel {
   std::vector<mbd::BodyIndex> body;               ///< per description body
   std::vector<std::optional<mbd::ConstraintIndex>> joint;  ///< per description joint (none for free)
   std::vector<mbd::ConstraintIndex> lock;         ///< per description lock
+  /// Per description joint: its mbd::RevoluteStop, if the joint has limits.
+  std::vector<std::optional<mbd::ForceIndex>> joint_stop;
   /// Per description motor: the RevoluteLock of a `lock` motor, none for a
   /// `velocity` motor (then motor_force).
   std::vector<std::optional<mbd::ConstraintIndex>> motor;

@@ -63,6 +63,14 @@ struct Sample {
   double rover_slip = 0.0;
   double drawbar_pull = 0.0;  ///< of the prescribed body velocity [N] (0 without)
   double nfd_sample = 0.0;    ///< sample std of the normal forces [N]
+  /// Joint limits (mbd::RevoluteStop), one per joint with `limits_deg`, in
+  /// joint order: the child's angle relative to the parent about the file's
+  /// axis [rad], the penetration past a limit [rad] (0 inside), the signed
+  /// stop torque on the child about that axis [N m].
+  struct Stop {
+    double angle = 0, penetration = 0, torque = 0;
+  };
+  std::vector<Stop> stops;
 };
 
 struct SteadyState {

@@ -23,9 +23,12 @@
 /// the settling phase); means from the first qualifying window to the end of
 /// the stage, or over the stage's last window when none qualifies (steady =
 /// false). A stage whose mean normal force of some wheel is below 2 % of the
-/// mean wheel load has a wheel off the ground (wheels_loaded = 0): the
-/// model's bogies have no joint stops, so such a "steady" state can be a bogie
-/// turning at a constant rate (README "Chapter 4 reproduced"). A stage is
+/// mean wheel load has a wheel off the ground (wheels_loaded = 0): without
+/// joint stops such a "steady" state can be a bogie turning at a constant rate
+/// (README "Chapter 4 reproduced"); with the rcp.toml bogie stops the bogie
+/// rests on its stop instead (columns stops_engaged: joints whose mean
+/// penetration over the span is > 0, stop_torque_Nm: the largest mean |stop
+/// torque|; history rows: at the sample). A stage is
 /// `valid` (a steady state of the rover driving on its six wheels) when it is
 /// steady, every wheel is loaded and the mean body pitch over the averaging
 /// span is below 30 deg in magnitude (above, the body has tipped over: the
