@@ -75,8 +75,8 @@ TEST(RevoluteStop, RestsOnItsStopWithTorqueMglAndPenetrationMglOverK) {
 
 // No gravity, the rod turning at omega0 inside [-0.3, 0.3]: it hits the upper
 // stop, then the lower one. Undamped, T + V (the stop's k delta^2 / 2
-// included) is conserved to the integrator's accuracy (the drift shrinks with
-// the step: the kink of the law at contact makes it first order there), the
+// included) is conserved to the integrator's accuracy (the drift falls by
+// about 4 when the step is halved: second order through the contacts), the
 // rod leaves each stop at -its arrival rate, and the peak penetration is
 // omega0 sqrt(J / k).
 TEST(RevoluteStop, UndampedStopBouncesElastically) {
@@ -110,7 +110,7 @@ TEST(RevoluteStop, UndampedStopBouncesElastically) {
     EXPECT_NEAR(std::abs(s.v[5]), omega0, 1e-4 * omega0);
   }
   std::printf("undamped bounce: energy drift %.3g (h = 0.2 ms), %.3g (0.1 ms) relative\n", drift[0], drift[1]);
-  EXPECT_LT(drift[1], 0.6 * drift[0]);
+  EXPECT_LT(drift[1], 0.4 * drift[0]);
 }
 
 // Damped (Hunt-Crossley), the bounce loses energy (the rod leaves slower than

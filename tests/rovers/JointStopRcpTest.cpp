@@ -73,11 +73,12 @@ TEST(RcpJointStops, TheBuilderAddsOneStopPerLimitedJoint) {
 // of bogie_torque_slopes' case2_T0 (5 s): without stops the front wheels
 // lifted and the side bogies turned away (front wheel 0.28 m up). With them
 // each side bogie sits on its upper stop (front up, +30 deg), the body pitch
-// stays bounded, and in the last second the mean stop torque balances the
-// mean moment about the pivot axis of every other applied force on the
+// stays bounded, and in the last second the stop torque balances the
+// moment about the pivot axis of every other applied force on the
 // bogie's subtree (wheel-soil forces, gravity, motors are internal to it;
-// the joint's reaction has no moment about its own axis): their sum is the
-// subtree's rate of angular momentum about the axis, zero on average.
+// the joint's reaction has no moment about its own axis): at every step
+// their sum is the moment of the subtree's M vdot about the axis (not zero:
+// the rover is not steady, its slip oscillates), and the stop carries most.
 TEST(RcpJointStops, Case2AtZeroTorqueRestsOnTheStopsWithABoundedPitch) {
   const RoverDescription d = rcp();
   BuildOptions o;
@@ -100,7 +101,7 @@ TEST(RcpJointStops, Case2AtZeroTorqueRestsOnTheStopsWithABoundedPitch) {
   const mbd::BodyIndex main = m.body[static_cast<std::size_t>(m.main_body)];
   const mbd::Vec3 pivot_rel = d.joints[jb].point_W - d.bodies[static_cast<std::size_t>(m.main_body)].com_W;
   const mbd::Vec3 axis_file = d.joints[jb].axis_W;
-  double sum_T = 0.0, sum_other = 0.0, max_pitch = 0.0, min_pen = 1e9;
+  double sum_T = 0.0, sum_other = 0.0, sum_inertial = 0.0, max_residual = 0.0, max_pitch = 0.0, min_pen = 1e9;
   int n = 0;
   const double t_end = 5.0;
   while (s.t < t_end - 1e-9) {
@@ -116,28 +117,42 @@ TEST(RcpJointStops, Case2AtZeroTorqueRestsOnTheStopsWithABoundedPitch) {
     const mbd::Vec3 P = km.p_WG + km.R_WB * pivot_rel;
     const mbd::Vec3 u = km.R_WB * axis_file;
     const mbd::Terms& t = sim.terms();
-    double M = 0.0;
+    const Eigen::VectorXd& a = sim.acceleration();
+    double M = 0.0, inertial = 0.0;
     for (int b : subtree) {
       const int e = m.body[static_cast<std::size_t>(b)].value();
       const mbd::Vec3 F = t.f.segment<3>(6 * e) - t.c.segment<3>(6 * e);
       const mbd::Vec3 N = t.f.segment<3>(6 * e + 3) - t.c.segment<3>(6 * e + 3);
-      M += u.dot(N + (data.kinematics(mbd::BodyIndex(e)).p_WG - P).cross(F));
+      const mbd::Vec3 r = data.kinematics(mbd::BodyIndex(e)).p_WG - P;
+      M += u.dot(N + r.cross(F));
+      // M_b vdot_b (the body's 6 x 6 mass block, column-major in Terms::M).
+      const Eigen::Map<const Eigen::Matrix<double, 6, 6>> Mb(t.M.data() + 36 * e);
+      const mbd::Vec6 Ma = Mb * a.segment<6>(6 * e);
+      inertial += u.dot(Ma.tail<3>() + r.cross(Ma.head<3>()));
     }
+    // Every step: stop torque + other applied moments = rate of the
+    // subtree's angular momentum about the axis (M vdot of its bodies).
+    max_residual = std::max(max_residual, std::abs(M - inertial));
+    sum_inertial += inertial;
     sum_T += sd.torque;
     sum_other += M - sd.torque;
     min_pen = std::min(min_pen, sd.penetration);
     ++n;
   }
   const auto& sd = sim.multibodyData().forceData<mbd::RevoluteStop::Data>(stop);
-  const double T = sum_T / n, other = sum_other / n;
-  std::printf("case 2, T = 0: bogie angle %.3f deg, penetration %.4f deg (min over the last second %.4f), stop torque "
-              "%.2f N m, other moments %.2f N m, max |pitch| %.2f deg\n",
-              sd.angle / kDeg, sd.penetration / kDeg, min_pen / kDeg, T, other, max_pitch / kDeg);
+  const double T = sum_T / n, other = sum_other / n, inertial = sum_inertial / n;
+  std::printf("case 2, T = 0: bogie angle %.3f deg, penetration %.4f deg (min over the last second %.4f), mean stop "
+              "torque %.2f N m, other applied moments %.2f N m, inertial %.2f N m, largest residual %.3g N m, max "
+              "|pitch| %.2f deg\n",
+              sd.angle / kDeg, sd.penetration / kDeg, min_pen / kDeg, T, other, inertial, max_residual,
+              max_pitch / kDeg);
   EXPECT_GT(sd.angle, d.joints[jb].stop->upper);  // on the upper stop (front up)
   EXPECT_GT(min_pen, 0.0);                         // and stays there through the last second
   EXPECT_LT(sd.penetration, 1.0 * kDeg);           // the stiffness keeps it small
   EXPECT_LT(T, -10.0);                             // pushing the bogie front down
-  EXPECT_NEAR(T, -other, 0.03 * std::abs(T));
+  EXPECT_LT(max_residual, 1e-3 * std::abs(T));   // the balance holds at every step
+  EXPECT_NEAR(T, inertial - other, 1e-3 * std::abs(T));
+  EXPECT_LT(std::abs(inertial), 0.5 * std::abs(T));  // and the stop, not inertia, carries the moment
   EXPECT_LT(max_pitch, 30.0 * kDeg);  // bounded (the stop-less run reached -81 deg by its third stage)
 }
 
@@ -170,10 +185,11 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
   o.wheel_options.speed_regularization = 0.02;
   const RoverModel m = buildRoverModel(d, o);
   SimulationOptions so;
-  so.duration = 2.0;
+  so.duration = 4.0;
   so.integrator.absolute_tolerance = 1e-12;
   so.window_s = 0.25;
   const SimulationResult dyn = simulateRover(d, m, so);
+  std::printf("steady from %.2f s: %s\n", dyn.steady.from_s, dyn.steady.reached ? "yes" : "no");
   ASSERT_TRUE(dyn.steady.reached);
   const auto& last = dyn.history.back();
   ASSERT_EQ(last.stops.size(), 3u);
