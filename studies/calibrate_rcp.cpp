@@ -18,7 +18,23 @@
 //      not soil A) the NFD during the climb is 153 N and the slip 87 %.
 //
 // Objective: sum_i w_i ((ours_i - thesis_i) / thesis_i)^2 over the four
-// numbers (weights `weights`, default 1 each).
+// numbers (weights `weights`, default 1 each), plus the validity penalty.
+//
+// Validity (README Known limits: the first calibration met the 12 deg target
+// with the front wheels lifted). Every run a target is read from must be a
+// steady state of the rover on all six wheels: steady by the window
+// criterion, every wheel's steady mean normal force at least
+// `min_load_fraction` of the mean wheel load, the body's mean pitch within
+// `max_pitch_deg` (chapter4::RunValidity). The rest run and the 12 deg climb
+// add `penalty` x RunCheck::violation (0 when valid, continuous in the loads
+// and the pitch) to the objective, so an invalid design cannot meet a
+// target: it pays at least `penalty` x (its shortfall) more than the misfit.
+// The max-slope search counts an invalid run as not climbed
+// (SlopeSearch::require_valid): a rover on five wheels, or tipped, has not
+// climbed the slope in the thesis's sense (L982 gives the 90 % slip
+// criterion for the six-wheeled rover); so the max slope is the steepest
+// slope climbed below 90 % slip on all six wheels, and its passing runs are
+// valid by construction.
 //
 // Sweep model. An optimizer's evaluations are sequential, so the points of
 // the sweep are the evaluation indices 0..max_evaluations-1 and point k is
@@ -67,7 +83,8 @@ const Target kTargets[4] = {
     {"nfd_rest_N", "NFD, default configuration at rest on flat soil A", 158.1, "N",
      "thesis L1070 (Fig. 4.20a); default configuration = flat ground, zero velocity (L2074); sample std 1/(p-1) "
      "(THESIS_CH4 A1)"},
-    {"max_slope_deg", "max slope at 90 % slip, default configuration, soil A, omega 0.4 rad/s", 11.0, "deg",
+    {"max_slope_deg", "max slope at 90 % slip on six loaded wheels, default configuration, soil A, omega 0.4 rad/s",
+     11.0, "deg",
      "thesis L1070 (Fig. 4.20a), criterion L982"},
     {"nfd_slope12_N", "NFD climbing 12 deg, Table 4.4 case 2 soil, T = 0", 153.0, "N", "thesis L1218, Table 4.5 case 2"},
     {"slip_slope12", "slip climbing 12 deg, Table 4.4 case 2 soil, T = 0", 0.87, "1", "thesis L1218, Table 4.5 case 2"},
@@ -81,15 +98,18 @@ struct FreeParameter {
 /// What one evaluation measures.
 struct Evaluation {
   std::vector<double> x;
-  std::vector<double> rest_normal_N;  // per wheel, at rest on flat soil A
+  std::vector<double> rest_normal_N;    // per wheel, at rest on flat soil A
+  std::vector<double> static_normal_N;  // per wheel, statics of the design pose (StaticWheelLoads)
+  std::vector<double> normal12_N;       // per wheel, steady on the 12 deg slope
   double nfd_rest = 0, nfd_rest_population = 0, nfd_static = 0, weight = 0;
   double rest_steady = 0;
+  ch4::RunCheck rest_check, check12;
   ch4::SlopeLimit slope;
   double nfd12 = 0, slip12 = 0, steady12 = 0;
   std::vector<double> values() const { return {nfd_rest, slope.max_slope_deg, nfd12, slip12}; }
 };
 
-double objectiveOf(const std::vector<double>& values, const std::vector<double>& weights) {
+double misfitOf(const std::vector<double>& values, const std::vector<double>& weights) {
   double f = 0.0;
   for (int i = 0; i < 4; ++i) {
     const double r = (values[static_cast<std::size_t>(i)] - kTargets[i].value) / kTargets[i].value;
@@ -105,7 +125,17 @@ struct Settings {
   int max_evaluations = 0;
   double x_tolerance = 0, f_tolerance = 0, initial_step = 0;
   double omega = 0.4;
+  ch4::RunValidity validity;
+  double penalty = 10.0;
 };
+
+double violationOf(const Evaluation& e, const Settings& s) {
+  return e.rest_check.violation(s.validity) + e.check12.violation(s.validity);
+}
+bool validOf(const Evaluation& e, const Settings& s) { return violationOf(e, s) == 0.0; }
+double objectiveOf(const Evaluation& e, const Settings& s) {
+  return misfitOf(e.values(), s.weights) + s.penalty * violationOf(e, s);
+}
 
 /// The NLopt run of the settings, replayed (ReplayableMinimizer.hpp).
 opt::ReplayOutcome replay(const Settings& s, std::size_t last, const opt::ReplayObjective& value) {
@@ -143,11 +173,15 @@ class Calibrator {
     std::vector<std::string> c{"evaluated"};
     for (const FreeParameter& p : s_.free) c.push_back("x_" + p.name);
     for (const desc::Wheel& w : base_.wheels) c.push_back("rest_" + w.name + "_N");
+    for (const desc::Wheel& w : base_.wheels) c.push_back("static_" + w.name + "_N");
+    for (const desc::Wheel& w : base_.wheels) c.push_back("slope12_" + w.name + "_N");
     for (const char* n : {"rest_weight_N", "nfd_rest_N", "nfd_rest_population_N", "nfd_static_N", "rest_steady",
                           "max_slope_deg", "slope_bracket_lo_deg", "slope_bracket_hi_deg", "slip_at_lo",
                           "slip_at_hi", "slope_bracketed", "slope_runs", "nfd_slope12_N", "slip_slope12",
-                          "slope12_steady", "r_nfd_rest", "r_max_slope", "r_nfd_slope12", "r_slip_slope12",
-                          "objective", "best_objective"})
+                          "slope12_steady", "rest_min_normal_N", "rest_mean_normal_N", "rest_pitch_deg",
+                          "slope12_min_normal_N", "slope12_mean_normal_N", "slope12_pitch_deg", "rest_valid",
+                          "slope12_valid", "valid", "violation", "r_nfd_rest", "r_max_slope", "r_nfd_slope12",
+                          "r_slip_slope12", "misfit", "objective", "best_objective"})
       c.emplace_back(n);
     return c;
   }
@@ -156,7 +190,7 @@ class Calibrator {
     const std::lock_guard<std::mutex> lock(mutex_);
     loadJournal();
     const opt::ReplayOutcome r = replay(s_, k, [this](std::size_t j, const std::vector<double>& x) -> std::optional<double> {
-      return objectiveOf(get(j, x).values(), s_.weights);
+      return objectiveOf(get(j, x), s_);
     });
     const std::size_t n = std::min(r.calls, cache_.size());
     std::size_t best = 0;
@@ -167,7 +201,7 @@ class Calibrator {
   }
 
  private:
-  double objective(std::size_t j) const { return objectiveOf(cache_[j]->values(), s_.weights); }
+  double objective(std::size_t j) const { return objectiveOf(*cache_[j], s_); }
   double bestUpTo(std::size_t k) const {
     double b = objective(0);
     for (std::size_t j = 1; j <= k; ++j) b = std::min(b, objective(j));
@@ -207,10 +241,16 @@ class Calibrator {
     e.nfd_rest = r.steady.nfd_sample;
     e.nfd_rest_population = r.steady.nfd_population;
     e.rest_steady = r.steady.reached ? 1 : 0;
-    e.nfd_static = desc::sampleNfd(desc::staticWheelLoads(d, d.scenario.gravity));
+    e.rest_check = ch4::checkRun(r);
+    const desc::WheelLoads statics = desc::staticWheelLoads(d, d.scenario.gravity);
+    e.static_normal_N = statics.normal_N;
+    e.nfd_static = desc::sampleNfd(statics);
     e.nfd12 = s12.nfd_sample_N;
     e.slip12 = s12.slip;
     e.steady12 = s12.steady ? 1 : 0;
+    e.check12 = s12.check;
+    e.normal12_N = s12.normal_N;
+    e.normal12_N.resize(base_.wheels.size(), NAN);
     e.slope = ch4::maxClimbableSlope(d, soil_flat_, search_, run_);
     return e;
   }
@@ -220,13 +260,20 @@ class Calibrator {
     std::vector<double> v{evaluated ? 1.0 : 0.0};
     v.insert(v.end(), e.x.begin(), e.x.end());
     v.insert(v.end(), e.rest_normal_N.begin(), e.rest_normal_N.end());
+    v.insert(v.end(), e.static_normal_N.begin(), e.static_normal_N.end());
+    v.insert(v.end(), e.normal12_N.begin(), e.normal12_N.end());
     const auto vals = e.values();
+    const ch4::RunValidity& V = s_.validity;
     v.insert(v.end(), {e.weight, e.nfd_rest, e.nfd_rest_population, e.nfd_static, e.rest_steady,
                        e.slope.max_slope_deg, e.slope.lo_deg, e.slope.hi_deg, e.slope.slip_lo, e.slope.slip_hi,
                        e.slope.bracketed ? 1.0 : 0.0, static_cast<double>(e.slope.runs.size()), e.nfd12, e.slip12,
-                       e.steady12});
+                       e.steady12, e.rest_check.min_normal_N, e.rest_check.mean_normal_N, e.rest_check.pitch_deg,
+                       e.check12.min_normal_N, e.check12.mean_normal_N, e.check12.pitch_deg,
+                       e.rest_check.valid(V) ? 1.0 : 0.0, e.check12.valid(V) ? 1.0 : 0.0, validOf(e, s_) ? 1.0 : 0.0,
+                       violationOf(e, s_)});
     for (int i = 0; i < 4; ++i) v.push_back((vals[static_cast<std::size_t>(i)] - kTargets[i].value) / kTargets[i].value);
-    v.push_back(objectiveOf(vals, s_.weights));
+    v.push_back(misfitOf(vals, s_.weights));
+    v.push_back(objectiveOf(e, s_));
     v.push_back(best);
     opt::Outputs out;
     for (std::size_t i = 0; i < c.size(); ++i) out.emplace_back(c[i], v[i]);
@@ -248,7 +295,11 @@ class Calibrator {
         if (row.fields[status] != "ok" || t.number(row, ev) != 1.0) continue;
         Evaluation e;
         for (const FreeParameter& p : s_.free) e.x.push_back(t.number(row, col("x_" + p.name)));
-        for (const desc::Wheel& w : base_.wheels) e.rest_normal_N.push_back(t.number(row, col("rest_" + w.name + "_N")));
+        for (const desc::Wheel& w : base_.wheels) {
+          e.rest_normal_N.push_back(t.number(row, col("rest_" + w.name + "_N")));
+          e.static_normal_N.push_back(t.number(row, col("static_" + w.name + "_N")));
+          e.normal12_N.push_back(t.numberOrNaN(row, col("slope12_" + w.name + "_N")));
+        }
         e.weight = t.number(row, col("rest_weight_N"));
         e.nfd_rest = t.number(row, col("nfd_rest_N"));
         e.nfd_rest_population = t.number(row, col("nfd_rest_population_N"));
@@ -264,6 +315,14 @@ class Calibrator {
         e.nfd12 = t.number(row, col("nfd_slope12_N"));
         e.slip12 = t.number(row, col("slip_slope12"));
         e.steady12 = t.number(row, col("slope12_steady"));
+        e.rest_check.steady = e.rest_steady == 1.0;
+        e.rest_check.min_normal_N = t.number(row, col("rest_min_normal_N"));
+        e.rest_check.mean_normal_N = t.number(row, col("rest_mean_normal_N"));
+        e.rest_check.pitch_deg = t.number(row, col("rest_pitch_deg"));
+        e.check12.steady = e.steady12 == 1.0;
+        e.check12.min_normal_N = t.number(row, col("slope12_min_normal_N"));
+        e.check12.mean_normal_N = t.number(row, col("slope12_mean_normal_N"));
+        e.check12.pitch_deg = t.number(row, col("slope12_pitch_deg"));
         const auto j = static_cast<std::size_t>(t.integer(row, id));
         if (cache_.size() <= j) cache_.resize(j + 1);
         cache_[j] = std::move(e);
@@ -319,6 +378,9 @@ Settings settingsOf(const study::Parameters& p, const desc::RoverDescription& d)
   s.f_tolerance = p.number("f_tolerance");
   s.initial_step = p.number("initial_step");
   s.omega = p.number("omega");
+  s.validity.min_load_fraction = p.number("min_load_fraction");
+  s.validity.max_pitch_deg = p.number("max_pitch_deg");
+  s.penalty = p.number("penalty");
   return s;
 }
 
@@ -331,9 +393,9 @@ struct CalibrateRcp : study::Study {
 
   void declare(study::Parameters& p) const override {
     p.addText("rover", "rcp", "-", "rover description: a name in data/rovers/ or a path");
-    p.addTexts("free", {"main_com_x_m", "side_bogie_pivot_x_m", "main_com_y_m"}, "-",
+    p.addTexts("free", {"main_com_x_m", "side_bogie_pivot_x_m", "main_com_y_m", "side_bogie_pivot_y_m"}, "-",
                "design parameters calibrated (bounds = the file's min/max)");
-    p.addNumbers("start", {0.0, 0.20, 0.60}, "m",
+    p.addNumbers("start", {0.0, 0.20, 0.60, 0.46}, "m",
                  "start point, one value per free parameter: default the uncalibrated guesses rcp.toml had before "
                  "the calibration (so the calibration run is reproducible after its result was written into the file)")
         .atLeast(-10)
@@ -342,9 +404,21 @@ struct CalibrateRcp : study::Study {
                  "weights of the squared relative misfits: NFD at rest, max slope, NFD at 12 deg, slip at 12 deg")
         .atLeast(0)
         .atMost(1000);
+    p.addNumber("min_load_fraction", 0.10, "-",
+                "validity: every wheel's steady normal force >= this fraction of the mean wheel load, in the rest run, "
+                "the 12 deg climb and every climb the max-slope search counts")
+        .atLeast(0)
+        .below(1);
+    p.addNumber("max_pitch_deg", 10.0, "deg", "validity: |mean body pitch| relative to the terrain at most this")
+        .above(0)
+        .atMost(90);
+    p.addNumber("penalty", 10.0, "-",
+                "objective penalty per unit of validity violation (RunCheck::violation) of the rest and 12 deg runs")
+        .atLeast(0)
+        .atMost(1e6);
     p.addText("algorithm", "neldermead", "-", "NLopt derivative-free local algorithm")
         .oneOf({"neldermead", "bobyqa", "cobyla", "sbplx"});
-    p.addInteger("max_evaluations", 40, "-", "optimizer budget = sweep points").atLeast(1).atMost(1000);
+    p.addInteger("max_evaluations", 70, "-", "optimizer budget = sweep points").atLeast(1).atMost(1000);
     p.addText("grid", "full", "-", "fast: at most 3 evaluations, 2 s runs, 3 deg slope tolerance (smoke test)")
         .oneOf({"full", "fast"});
     p.addNumber("x_tolerance", 0.003, "m", "NLopt absolute x tolerance").atLeast(1e-6).atMost(1);
@@ -365,7 +439,8 @@ struct CalibrateRcp : study::Study {
     p.addNumber("duration", 4.0, "s", "simulated time of each climb (steady state by the 0.5 s window criterion)")
         .atLeast(1)
         .atMost(60);
-    p.addNumber("rest_duration", 1.5, "s", "simulated time at rest (settling into the soil)").atLeast(0.5).atMost(60);
+    p.addNumber("rest_duration", 2.5, "s",
+                "simulated time at rest (settling into the soil; 1.5 s does not reach the window criterion's steady state)").atLeast(0.5).atMost(60);
   }
 
   static std::shared_ptr<Calibrator> calibrator(const study::Parameters& p, std::vector<std::filesystem::path>* inputs) {
@@ -382,6 +457,7 @@ struct CalibrateRcp : study::Study {
     search.hi_deg = p.number("slope_hi");
     search.parallel = static_cast<int>(p.integer("slope_parallel"));
     search.tolerance_deg = fast ? std::max(3.0, p.number("slope_tolerance")) : p.number("slope_tolerance");
+    search.require_valid = s.validity;
     if (!(search.lo_deg < search.hi_deg)) throw InputError("slope_lo must be below slope_hi");
     ch4::RoverRunOptions run;
     run.duration_s = fast ? std::min(2.0, p.number("duration")) : p.number("duration");
@@ -430,7 +506,35 @@ struct CalibrateRcp : study::Study {
 
     nlohmann::ordered_json j;
     j["rover"] = d.file;
-    j["objective"] = "sum_i w_i ((ours_i - thesis_i) / thesis_i)^2";
+    j["objective"] =
+        "sum_i w_i ((ours_i - thesis_i) / thesis_i)^2 + penalty x (violation of the rest run + violation of the 12 deg "
+        "climb)";
+    const bool best_valid = t.number(*best, t.column("valid")) == 1.0;
+    std::size_t valid_count = 0;
+    for (const auto& [k, row] : rows)
+      if (t.number(*row, t.column("valid")) == 1.0) ++valid_count;
+    j["validity"] = {{"min_load_fraction", s.validity.min_load_fraction},
+                     {"max_pitch_deg", s.validity.max_pitch_deg},
+                     {"penalty", s.penalty},
+                     {"max_slope_counts_valid_climbs_only", true},
+                     {"valid_evaluations", valid_count},
+                     {"valid_at_best", best_valid},
+                     {"violation_at_best", t.number(*best, t.column("violation"))},
+                     {"rest_min_normal_N", t.number(*best, t.column("rest_min_normal_N"))},
+                     {"slope12_min_normal_N", t.number(*best, t.column("slope12_min_normal_N"))},
+                     {"rest_pitch_deg", t.number(*best, t.column("rest_pitch_deg"))},
+                     {"slope12_pitch_deg", t.number(*best, t.column("slope12_pitch_deg"))}};
+    nlohmann::ordered_json loads = nlohmann::ordered_json::object();
+    for (const desc::Wheel& w : d.wheels)
+      loads[w.name] = {{"static_N", t.number(*best, t.column("static_" + w.name + "_N"))},
+                       {"rest_N", t.number(*best, t.column("rest_" + w.name + "_N"))},
+                       {"slope12_N", t.numberOrNaN(*best, t.column("slope12_" + w.name + "_N"))}};
+    j["wheel_loads_at_best"] = loads;
+    const std::string validity_note =
+        std::string("; best evaluation valid: ") + (best_valid ? "yes" : "no") + " (every wheel >= " +
+        formatNumber(s.validity.min_load_fraction) + " x mean load, |pitch| <= " + formatNumber(s.validity.max_pitch_deg) +
+        " deg, steady; smallest 12 deg wheel load " + formatNumber(t.number(*best, t.column("slope12_min_normal_N"))) +
+        " N)";
     nlohmann::ordered_json targets = nlohmann::ordered_json::array();
     std::vector<study::ThesisComparisonRow> cmp;
     for (int i = 0; i < 4; ++i) {
@@ -446,7 +550,7 @@ struct CalibrateRcp : study::Study {
                          {"reached", ours},
                          {"relative_residual", (ours - kTargets[i].value) / kTargets[i].value}});
       cmp.push_back(study::calibrationRow(kTargets[i].item, kTargets[i].value, ours, kTargets[i].unit,
-                                          std::string("calibrate_rcp; ") + kTargets[i].where));
+                                          std::string("calibrate_rcp; ") + kTargets[i].where + validity_note));
     }
     j["targets"] = targets;
     nlohmann::ordered_json free = nlohmann::ordered_json::array();
@@ -459,6 +563,7 @@ struct CalibrateRcp : study::Study {
     j["free_parameters"] = free;
     j["objective_start"] = t.number(*start, fc);
     j["objective_final"] = t.number(*best, fc);
+    j["misfit_final"] = t.number(*best, t.column("misfit"));
     j["best_evaluation"] = t.integer(*best, idc);
     j["optimizer"] = {{"library", "NLopt"},
                       {"algorithm", "LN_" + s.algorithm},

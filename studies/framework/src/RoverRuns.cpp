@@ -48,12 +48,46 @@ SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil,
   return simulateRover(desc, model, so);
 }
 
+double RunCheck::violation(const RunValidity& v) const {
+  double x = steady ? 0.0 : 1.0;
+  const double need = v.min_load_fraction * mean_normal_N;
+  if (need > 0.0) x += std::max(0.0, 1.0 - min_normal_N / need);
+  if (v.max_pitch_deg > 0.0) x += std::max(0.0, std::abs(pitch_deg) / v.max_pitch_deg - 1.0);
+  return x;
+}
+
+RunCheck checkRun(const SimulationResult& r) {
+  RunCheck c;
+  c.steady = r.steady.reached;
+  if (!r.steady.wheels.empty()) {
+    c.min_normal_N = INFINITY;
+    for (const Sample::Wheel& w : r.steady.wheels) {
+      c.min_normal_N = std::min(c.min_normal_N, w.normal);
+      c.mean_normal_N += w.normal / static_cast<double>(r.steady.wheels.size());
+    }
+  }
+  // Pitch about the lateral axis z (x forward, y up): the angle of the body's
+  // x axis above the terrain's x-z plane, averaged over the steady span.
+  double pitch = 0.0;
+  int n = 0;
+  for (const Sample& s : r.history)
+    if (s.t >= r.steady.from_s - 1e-9 && s.t <= r.steady.to_s + 1e-9) {
+      const mbd::Mat3 R = s.orientation.toRotationMatrix();
+      pitch += std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
+      ++n;
+    }
+  c.pitch_deg = n ? pitch / n : 0.0;
+  return c;
+}
+
 SlopeRun runSlope(const RoverDescription& desc, const terra::Soil& soil, double slope_deg, const RoverRunOptions& o) {
   TerrainSpec t;
   t.kind = TerrainSpec::Kind::Slope;
   t.slope_deg = slope_deg;
   const SimulationResult r = runRover(desc, soil, t, false, o);
-  return {slope_deg, r.steady.rover_slip, r.steady.nfd_sample, r.steady.reached};
+  SlopeRun out{slope_deg, r.steady.rover_slip, r.steady.nfd_sample, r.steady.reached, checkRun(r), {}};
+  for (const Sample::Wheel& w : r.steady.wheels) out.normal_N.push_back(w.normal);
+  return out;
 }
 
 SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& soil, const SlopeSearch& s,
@@ -74,7 +108,13 @@ SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& so
   // Climbed: steady slip below the limit. A slip below -1 (the body moving
   // forward at more than twice the rims' speed) is no climb either: the rover
   // tipped over or tumbled.
-  auto fails = [&](const SlopeRun& r) { return !(r.slip < s.slip_limit && r.slip > -1.0); };
+  // With require_valid a climb also needs the rover on all its wheels (steady,
+  // every wheel loaded, body level): a run on five wheels is not the thesis's
+  // climb.
+  auto fails = [&](const SlopeRun& r) {
+    if (s.require_valid && !r.check.valid(*s.require_valid)) return true;
+    return !(r.slip < s.slip_limit && r.slip > -1.0);
+  };
   const auto ends = batch({s.lo_deg, s.hi_deg});
   SlopeRun lo = ends[0], hi = ends[1];
   if (fails(lo)) {
@@ -113,7 +153,8 @@ SlopeLimit maxClimbableSlope(const RoverDescription& desc, const terra::Soil& so
   out.hi_deg = hi.slope_deg;
   out.slip_lo = lo.slip;
   out.slip_hi = hi.slip;
-  // hi failed by its slip (>= limit > lo.slip) or by tipping (then the bracket's low end).
+  // hi failed by its slip (>= limit > lo.slip) or by tipping or invalidity
+  // (then the bracket's low end).
   const double f = hi.slip >= s.slip_limit ? (s.slip_limit - lo.slip) / (hi.slip - lo.slip) : 0.0;
   out.max_slope_deg = lo.slope_deg + std::clamp(f, 0.0, 1.0) * (hi.slope_deg - lo.slope_deg);
   return out;

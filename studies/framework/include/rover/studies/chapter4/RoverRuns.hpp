@@ -15,7 +15,9 @@
 /// steady state by the 0.5 s window criterion of RoverSimulation.hpp.
 
 #include <filesystem>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,12 +51,45 @@ description::SimulationResult runRover(const description::RoverDescription& desc
                                        const description::TerrainSpec& terrain, bool at_rest,
                                        const RoverRunOptions& options);
 
+/// What makes a run a steady state of the rover standing or driving on all of
+/// its wheels (the calibration's validity constraint, calibrate_rcp). The
+/// engine's RCP has no body-ground contact, and a lifted wheel's bogie can
+/// turn at a constant rate: such a run can meet the window criterion while it
+/// is not the thesis's six-wheeled rover.
+struct RunValidity {
+  /// Every wheel's steady mean normal force at least this fraction of the
+  /// mean wheel load (the mean of the six steady normal forces) [-].
+  double min_load_fraction = 0.10;
+  /// The main body's mean pitch over the steady span at most this [deg]
+  /// (relative to the terrain: a slope tilts gravity, not the ground).
+  double max_pitch_deg = 10.0;
+};
+
+/// The validity measures of one run (over its steady span, or the last
+/// window when no steady state was reached).
+struct RunCheck {
+  bool steady = false;
+  double min_normal_N = 0.0;   ///< smallest steady mean normal force [N]
+  double mean_normal_N = 0.0;  ///< mean of the steady mean normal forces [N]
+  double pitch_deg = 0.0;      ///< mean body pitch, nose up > 0 [deg]
+  bool loaded(const RunValidity& v) const { return min_normal_N >= v.min_load_fraction * mean_normal_N; }
+  bool level(const RunValidity& v) const { return std::abs(pitch_deg) <= v.max_pitch_deg; }
+  bool valid(const RunValidity& v) const { return steady && loaded(v) && level(v); }
+  /// 0 for a valid run, > 0 otherwise, continuous in the loads and the pitch
+  /// (a penalty an optimizer can descend): (1 - min / (fraction x mean))^+ +
+  /// (|pitch| / max - 1)^+ + (1 if not steady).
+  double violation(const RunValidity& v) const;
+};
+RunCheck checkRun(const description::SimulationResult& result);
+
 /// Steady-state rover slip and sample NFD of one uphill run at `slope_deg`.
 struct SlopeRun {
   double slope_deg = 0.0;
   double slip = 0.0;         ///< steady-state rover slip [-]
   double nfd_sample_N = 0.0;  ///< 1/(p-1) std of the steady mean normal forces [N]
   bool steady = false;
+  RunCheck check;             ///< validity measures
+  std::vector<double> normal_N;  ///< steady mean normal force per wheel [N]
 };
 SlopeRun runSlope(const description::RoverDescription& desc, const terra::Soil& soil, double slope_deg,
                   const RoverRunOptions& options);
@@ -67,6 +102,11 @@ struct SlopeSearch {
   double hi_deg = 19.5;
   double tolerance_deg = 0.6;   ///< stop when the bracket is this narrow
   int parallel = 2;             ///< slopes run at once per round (threads)
+  /// When set, a run climbs only if it is also valid (RunValidity: steady,
+  /// every wheel loaded, body level): a rover that lifts a wheel or tips on
+  /// the slope has not climbed it (calibrate_rcp). Unset (the default): the
+  /// slip criterion alone, as max_slope_vs_nfd uses it.
+  std::optional<RunValidity> require_valid;
 };
 
 struct SlopeLimit {
