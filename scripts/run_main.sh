@@ -88,7 +88,7 @@ study kphi_effect --quiet --set model=quasi_static
 study payload_effect --quiet --set model=quasi_static
 study multipass_rover --quiet --set dynamic=0
 echo "   kphi_effect, payload_effect, multipass_rover: quasi-static variants (dynamic: run each at its defaults)"
-echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
+echo "   (calibrate_rcp, 25 min, is not part of the main job: build/release/bin/calibrate_rcp)"
 study step_climbing --quiet
 echo "   step_climbing (Section 4.11, quasi-static, rigid step with the corner pin): $OUT/step_climbing/t_max_vs_tg.png"
 
