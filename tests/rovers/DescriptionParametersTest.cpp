@@ -88,6 +88,23 @@ TEST(DesignParameters, MovingAPivotCarriesTheAnchoredActuatorPoints) {
   }
 }
 
+TEST(DesignParameters, RaisingAPivotCarriesTheAnchoredActuatorPointsUp) {
+  const RoverDescription d = rcp();
+  const RoverDescription e = applyDesignParameters(d, {{"side_bogie_pivot_y_m", 0.5}});
+  for (const char* j : {"bogie_joint_starboard", "bogie_joint_port"}) {
+    EXPECT_DOUBLE_EQ(e.joints[static_cast<std::size_t>(e.joint(j))].point_W.y(), 0.5);
+    // Only the height moves.
+    EXPECT_DOUBLE_EQ(e.joints[static_cast<std::size_t>(e.joint(j))].point_W.x(),
+                     d.joints[static_cast<std::size_t>(d.joint(j))].point_W.x());
+  }
+  // Table 4.2's offsets from the pivot A are kept: the actuator ends move up with it.
+  const double moved = 0.5 - d.joints[static_cast<std::size_t>(d.joint("bogie_joint_starboard"))].point_W.y();
+  for (std::size_t a = 0; a < d.actuators.size(); ++a) {
+    EXPECT_NEAR(e.actuators[a].p1.point_W.y() - d.actuators[a].p1.point_W.y(), moved, 1e-12);
+    EXPECT_NEAR(e.actuators[a].p2.point_W.y() - d.actuators[a].p2.point_W.y(), moved, 1e-12);
+  }
+}
+
 TEST(DesignParameters, ConfigurationsSetTheThesisMassElements) {
   const RoverDescription d = rcp();
   const double bare = d.totalMass() - 22.5;

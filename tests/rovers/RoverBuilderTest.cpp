@@ -183,13 +183,16 @@ TEST(RoverBuilder, SoftSoilAtRestMatchesStaticLoadsWithinOnePercent) {
     RoverDescription d = file(name);
     // The RCP at the geometry this check was validated with (the uncalibrated
     // guesses; 0.6 % off). At the calibrated geometry (rcp.toml) the middle
-    // wheels carry 2.8 times the front ones, sink deeper and pitch the side
-    // bogies, so the sunk-in contact points are 2-4 % off the design pose's:
+    // wheels carry 2.7 times the front ones, sink deeper and pitch the side
+    // bogies, so the sunk-in contact points are a few % off the design pose's:
     // physics the static solver (design pose) does not have, not an engine error;
     // QuasiStaticRover.AtRestOnSoftSoil... checks the calibrated geometry against
     // the quasi-static model at rest, which has the sunk-in pose (1e-4).
     if (std::string(name) == "rcp.toml")
-      d = applyDesignParameters(d, {{"main_com_x_m", 0.0}, {"side_bogie_pivot_x_m", 0.20}, {"main_com_y_m", 0.60}});
+      d = applyDesignParameters(d, {{"main_com_x_m", 0.0},
+                                    {"side_bogie_pivot_x_m", 0.20},
+                                    {"main_com_y_m", 0.60},
+                                    {"side_bogie_pivot_y_m", 0.46}});
     const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
     const std::vector<double> N = softNormalForces(d);
     for (std::size_t k = 0; k < N.size(); ++k) {

@@ -100,7 +100,13 @@ TEST(RoverSim, ListParamsPrintsOneLinePerParameter) {
     EXPECT_LE(def, hi);
     ++n;
   }
-  EXPECT_EQ(n, 11);  // the eleven [[parameters]] of rcp.toml
+  // One line per [[parameters]] table of rcp.toml (counted in the file itself).
+  const std::string text = slurp(rcp());
+  int tables = 0;
+  for (std::size_t at = text.find("\n[[parameters]]"); at != std::string::npos; at = text.find("\n[[parameters]]", at + 1))
+    ++tables;
+  EXPECT_GE(tables, 11);  // at least the eleven of the first calibration
+  EXPECT_EQ(n, tables);
 }
 
 TEST(RoverSim, BadInputExitsTwoWithOneLineAndWritesNothing) {
