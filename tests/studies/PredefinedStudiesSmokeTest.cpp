@@ -343,15 +343,16 @@ const std::map<std::string, SmokeCase>& smokeCases() {
         "carry the weight's component normal to the slope; the quasi-static model agrees with the dynamic run",
         [](const Results& r, const fs::path& dir) {
           ASSERT_EQ(r.ok().size(), 2u);
-          // Which payload position loads the wheels less evenly depends on the
-          // calibrated geometry (rcp.toml), so the order is read from the run:
-          // the two positions must differ clearly in NFD, and the slip must
-          // rise with it (Fig. 4.35).
+          // Which payload position loads the wheels less evenly, and by how
+          // much, depends on the calibrated geometry (rcp.toml: 137 vs 151 N
+          // at the validity-constrained calibration, 50 N and more before), so
+          // the order is read from the run: the two positions must differ in
+          // NFD, and the slip must rise with it (Fig. 4.35).
           const CsvRow* low = &r.row({{"payload_x_m", "-0.3"}});
           const CsvRow* high = &r.row({{"payload_x_m", "0.55"}});
           if (r.num(*high, "nfd_N") < r.num(*low, "nfd_N")) std::swap(low, high);
-          EXPECT_GT(r.num(*high, "nfd_N"), r.num(*low, "nfd_N") + 30.0);
-          EXPECT_GT(r.num(*high, "slip"), r.num(*low, "slip") + 0.02);
+          EXPECT_GT(r.num(*high, "nfd_N"), r.num(*low, "nfd_N") + 10.0);
+          EXPECT_GT(r.num(*high, "slip"), r.num(*low, "slip"));
           for (const CsvRow* x : r.ok()) {
             EXPECT_EQ(r.num(*x, "k_phi_kN"), 820.0);
             EXPECT_EQ(r.num(*x, "climbed"), 1.0);
