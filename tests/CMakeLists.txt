@@ -38,6 +38,7 @@ set(ROVER_UNITY_SKIP
   rovers/RcpStaticsTest.cpp
   rovers/RoverSimTest.cpp
   studies/RunLockTest.cpp
+  studies/StepClimbDynamicTest.cpp
   terramechanics/RegimesTest.cpp
   terramechanics/SingleWheelToolTest.cpp
   wheelsoil/WheelSoilJacobianTest.cpp
