@@ -83,7 +83,28 @@ double RigidStepContacts::event(const mbd::State& s, std::size_t k) const {
 int RigidStepContacts::update(const mbd::State& s, mbd::MultibodyData& data, double slack) {
   int switches = 0;
   for (std::size_t k = 0; k < wheels_.size(); ++k) {
-    if (event(s, k) < -slack) continue;
+    if (event(s, k) < -slack) {
+      // Rolling back (a stalled climb): the reverse switches, so that no
+      // wheel runs down the wall into the ground or back through the wall.
+      // Not located (they end a failed climb).
+      const Vec3 c = centre(s, k);
+      const double x = step_.travel.dot(c), y = step_.up.dot(c), r = wheels_[k].radius;
+      const bool low = step_.height < r;
+      WheelPhase back = phase_[k];
+      if (phase_[k] == WheelPhase::Wall && y < r) back = WheelPhase::Ground;
+      if (phase_[k] == WheelPhase::Corner && low && y < r) back = WheelPhase::Ground;
+      if (phase_[k] == WheelPhase::Corner && !low && x < step_.edge - r) back = WheelPhase::Wall;
+      if (phase_[k] == WheelPhase::Top && x < step_.edge) back = WheelPhase::Corner;
+      if (back == phase_[k]) continue;
+      data.release(active(k));
+      if (back == WheelPhase::Corner)
+        data.activatePin(pin_[k], s, corner(c));
+      else
+        data.activate(back == WheelPhase::Ground ? wheels_[k].ground : wall_[k]);
+      phase_[k] = back;
+      ++switches;
+      continue;
+    }
     const Vec3 K = corner(centre(s, k));
     switch (phase_[k]) {
       case WheelPhase::Ground:
@@ -252,6 +273,14 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
   mbd::MultibodyData& data = sim.multibodyData();
   contacts.start(data);
   mbd::State s = sys.initialState();
+  // Start rolling at the commanded speed (omega_ref on every wheel, the
+  // rover at omega_ref r): on flat rigid ground Eq. (4.4) then asks for no
+  // torque, so the histories show the climb, not a start-up from rest.
+  const double v_start = law.omega_ref * d.wheels.front().radius;
+  for (int b = 0; b < sys.numBodies(); ++b) s.v.segment<3>(6 * b) = v_start * step.travel;
+  for (const desc::Wheel& w : d.wheels)
+    s.v.segment<3>(6 * model.body[static_cast<std::size_t>(w.body)].value() + 3) =
+        (v_start / w.radius) * w.axis_W.normalized();
   sim.initialize(s);
 
   // Internal (bogie) torques: +T s(t) u on body_2, -T s(t) u on body_1, u
@@ -338,7 +367,16 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
   double P_prev = motorPower(), B_prev = bogiePower();
   double next_sample = 0.0;
   bool pin_seen = false;
-  const double t_started = 0.5;  // start-up from rest: the stop test waits for it [s]
+  // Stop test: the driven wheels' mean rate at or below 0.05 rad/s (4 % of
+  // the 1.2 rad/s command) for 0.3 s on end (stalled, or rolling back).
+  double slow_since = -1.0;
+  auto drivenRate = [&]() {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t m = 0; m < motor_wheel.size(); ++m)
+      if (model.motor_force[m]) sum += data.forceData<mbd::VelocityMotor::Data>(*model.motor_force[m]).rate, ++n;
+    return sum / std::max(n, 1);
+  };
   mbd::Terms scratch;
   scratch.resize(sys.layout());
   while (true) {
@@ -371,14 +409,20 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
     // End tests.
     bool done = true;
     for (std::size_t k = 0; k < contacts.size(); ++k)
-      if (group[k] == kRear)
+      if (o.goal == DynamicClimbOptions::Goal::FrontClimb && group[k] == kFront)
+        done = done && contacts.phase(k) == WheelPhase::Top;
+      else if (o.goal == DynamicClimbOptions::Goal::WholeClimb && group[k] == kRear)
         done = done && contacts.phase(k) == WheelPhase::Top &&
                step.travel.dot(contacts.centre(s, k)) >= step.edge + o.beyond;
     if (done) {
       r.completed = true;
       break;
     }
-    if ((s.t > t_started && q.speed < 1e-3) || s.t >= o.max_time_s) break;
+    if (drivenRate() > 0.05)
+      slow_since = -1.0;
+    else if (slow_since < 0.0)
+      slow_since = s.t;
+    if ((slow_since >= 0.0 && s.t - slow_since >= 0.3) || s.t >= o.max_time_s) break;
 
     const RigidStepContacts::Advance a = contacts.advance(sim, s);
     const double P = motorPower(), B = bogiePower();

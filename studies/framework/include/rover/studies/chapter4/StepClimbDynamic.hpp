@@ -23,6 +23,9 @@
 ///                      point passes from the corner onto the top face): pin
 ///                      released, a no-slip contact with the top plane
 ///                      activated.
+/// A wheel that rolls back (a climb that stalls) switches back the same way
+/// (wall -> ground below y = r, corner -> ground or wall, top -> corner
+/// behind the edge), without event location: those runs have failed.
 /// The thesis describes the pin (L1381) and rigid faces but not the wall
 /// phase of the 0.3 m step (h > r = 0.175 m: the wheel meets the wall before
 /// the corner); we keep it bilateral like every other contact (the
@@ -50,11 +53,13 @@
 /// no lower bound, THESIS_CH4 A10), the rear motors removed (unpowered,
 /// L1383), the bogie torque as the description's internal torques. Front,
 /// middle and rear wheels are told apart by their centre's coordinate along
-/// the travel (largest, between, smallest). The run starts at rest at the
-/// design pose with the wall `approach` ahead of the front rims and ends
-/// when the rear wheel centres are `beyond` past the corner (completed) or
-/// when the rover stops (main-body speed below 1 mm/s after the start-up) or
-/// runs out of time (not completed).
+/// the travel (largest, between, smallest). The run starts at the design
+/// pose rolling at the commanded speed (every wheel at omega_ref, the rover
+/// at omega_ref r: Eq. (4.4) asks for no torque on the flat), the wall
+/// `approach` ahead of the front rims, and ends when the rear wheel centres
+/// are `beyond` past the corner (completed) or when the driven wheels' mean
+/// rate has stayed at or below 0.05 rad/s for 0.3 s (stalled or rolling
+/// back) or the time runs out (not completed).
 /// Integration: the engine's augmented Lagrangian with trapezoidal steps
 /// (1 ms), the defaults of the engine otherwise.
 
@@ -139,6 +144,11 @@ struct DynamicClimbOptions {
   double beyond = 0.05;       ///< end: rear wheel centres this far past the corner [m]
   double max_time_s = 30.0;   ///< give up after this [s]
   double sample_s = 0.01;     ///< history sampling interval [s] (peaks use every step)
+  /// Completed when: the rear wheels are `beyond` past the corner (the
+  /// whole climb), or the front wheels are on the top (their climb alone,
+  /// the phase of L1412).
+  enum class Goal { WholeClimb, FrontClimb };
+  Goal goal = Goal::WholeClimb;
 };
 
 struct DynamicClimbSample {
