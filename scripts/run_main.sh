@@ -89,8 +89,8 @@ study payload_effect --quiet --set model=quasi_static
 study multipass_rover --quiet --set dynamic=0
 echo "   kphi_effect, payload_effect, multipass_rover: quasi-static variants (dynamic: run each at its defaults)"
 echo "   (calibrate_rcp, 18 min, is not part of the main job: build/release/bin/calibrate_rcp)"
-study step_climbing --quiet
-echo "   step_climbing (Section 4.11, quasi-static, rigid step with the corner pin): $OUT/step_climbing/t_max_vs_tg.png"
+study step_climbing --quiet --set bogie_torques=0,15,30 --set dynamic_required=1 --set required_tolerance=2
+echo "   step_climbing (Section 4.11, quasi-static and dynamic 3-D, rigid step with the corner pin; T_g 0, 15, 30 N m, front-climb T_max only: defaults for all): $OUT/step_climbing/t_max_vs_tg.png"
 
 section "Beyond the thesis (issue 17): the multipass optimum as a design; Fig. 4.20 under the identified soil's uncertainty"
 study multipass_realized 2>/dev/null | grep -v "points (" | sed "s/^/   /" || true

@@ -480,19 +480,23 @@ const std::map<std::string, SmokeCase>& smokeCases() {
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
         }}},
       {"step_climbing",
-       {{"step_heights=0.1,0.3", "bogie_torques=0,30", "resolution=0.002"},
-        "Section 4.11 (Eq. 4.4, quasi-static): a bogie torque that moves load from the front to the middle wheels "
-        "lowers the torque the front wheels' climb needs; a higher step needs more torque; the motors' and the "
-        "bogie torque's work equals the lift weight x h; Newton-Euler statics balances the motor torques",
+       {{"step_heights=0.1,0.3", "bogie_torques=0,30", "resolution=0.002", "dynamic_required=1",
+         "required_tolerance=2"},
+        "Section 4.11 (Eq. 4.4), both models: a bogie torque that moves load from the front to the middle wheels "
+        "lowers the torque the front wheels' climb needs; quasi-static: a higher step needs more torque, the "
+        "motors' and the bogie torque's work equals the lift weight x h, Newton-Euler statics balances the motor "
+        "torques; dynamic (3-D RCP, corner pin): the climb completes, the motors and bogie torque do at least the "
+        "lift and balance lift, kinetic energy and impact losses, the constraints hold",
         [](const Results& r, const fs::path& dir) {
-          ASSERT_EQ(r.ok().size(), 4u);
-          for (const char* h : {"0.1", "0.3"})
-            EXPECT_LT(r.num(r.row({{"step_height_m", h}, {"T_g_Nm", "30"}}), "required_front_climb_Nm"),
-                      r.num(r.row({{"step_height_m", h}, {"T_g_Nm", "0"}}), "required_front_climb_Nm"))
-                << h;
+          ASSERT_EQ(r.ok().size(), 8u);
+          for (const char* model : {"quasi_static", "dynamic"})
+            for (const char* h : {"0.1", "0.3"})
+              EXPECT_LT(r.num(r.row({{"model", model}, {"step_height_m", h}, {"T_g_Nm", "30"}}), "required_front_climb_Nm"),
+                        r.num(r.row({{"model", model}, {"step_height_m", h}, {"T_g_Nm", "0"}}), "required_front_climb_Nm"))
+                  << model << " " << h;
           for (const char* tg : {"0", "30"}) {
-            const CsvRow& lo = r.row({{"step_height_m", "0.1"}, {"T_g_Nm", tg}});
-            const CsvRow& hi = r.row({{"step_height_m", "0.3"}, {"T_g_Nm", tg}});
+            const CsvRow& lo = r.row({{"model", "quasi_static"}, {"step_height_m", "0.1"}, {"T_g_Nm", tg}});
+            const CsvRow& hi = r.row({{"model", "quasi_static"}, {"step_height_m", "0.3"}, {"T_g_Nm", tg}});
             EXPECT_GT(r.num(hi, "required_torque_Nm"), r.num(lo, "required_torque_Nm")) << tg;
             // The 0.1 m climb completes with the default motors (k omega_ref = 120 N m).
             ASSERT_EQ(r.num(lo, "completed"), 1.0) << tg;
@@ -500,11 +504,26 @@ const std::map<std::string, SmokeCase>& smokeCases() {
             EXPECT_NEAR(r.num(lo, "lift_energy_J"), lift, 1e-9 * lift);
             EXPECT_NEAR(r.num(lo, "motor_work_J") + r.num(lo, "bogie_work_J"), lift, 1e-9 * lift);
             EXPECT_EQ(r.num(lo, "T_g_applied_Nm"), std::stod(tg));
+            // The dynamic climb of the same step: energies per side as the quasi-static model's.
+            const CsvRow& d = r.row({{"model", "dynamic"}, {"step_height_m", "0.1"}, {"T_g_Nm", tg}});
+            ASSERT_EQ(r.num(d, "completed"), 1.0) << tg;
+            EXPECT_NEAR(r.num(d, "weight_side_N"), r.num(lo, "weight_side_N"), 1e-9 * r.num(lo, "weight_side_N"));
+            EXPECT_NEAR(r.num(d, "lift_energy_J"), lift, 1e-3 * lift);
+            const double work = r.num(d, "motor_work_J") + r.num(d, "bogie_work_J");
+            EXPECT_GE(work, r.num(d, "lift_energy_J"));
+            EXPECT_GT(r.num(d, "impact_loss_J"), 0.0);
+            // work = lift + kinetic energy change + impact losses, up to the integrator's dissipation
+            EXPECT_LT(std::abs(r.num(d, "energy_residual_J")), 0.02 * lift);
+            EXPECT_EQ(r.num(d, "impacts"), 12.0);  // six wheels: ground -> corner -> top
+            EXPECT_LT(r.num(d, "max_violation_m"), 1e-6);
+            EXPECT_EQ(r.num(d, "T_g_applied_Nm"), std::stod(tg));
           }
           for (const CsvRow* x : r.ok())
-            EXPECT_LT(r.num(*x, "statics_residual_N"), 0.01 * r.num(*x, "weight_side_N"));
+            if (r.text(*x, "model") == "quasi_static")
+              EXPECT_LT(r.num(*x, "statics_residual_N"), 0.01 * r.num(*x, "weight_side_N"));
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
           EXPECT_TRUE(fs::exists(dir / "histories.csv"));
+          EXPECT_TRUE(fs::exists(dir / "histories_dynamic.csv"));
         }}},
       {"bogie_torque_slopes",
        {{"cases=2", "torques=20,50", "stage_starts=0,1.5", "ramp=0.5", "duration=3", "constant_duration=2.5",

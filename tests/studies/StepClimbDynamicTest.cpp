@@ -81,7 +81,8 @@ TEST(StepClimbDynamic, RollingWheelClimbsAStepAboutThePin) {
   const double E0 = energyOf(w, s);
   const double I_pin = w.I + w.m * w.r * w.r;  // about the rim point
   EXPECT_NEAR(E0, 0.5 * I_pin * (v0 / w.r) * (v0 / w.r) + w.m * 9.81 * w.r, 1e-9);
-  double omega_plus = 0, E_pinned = 0, max_pinned_drift = 0, max_violation = 0, loss = 0, t_pin = 0;
+  double omega_plus = 0, E_pinned = 0, max_pinned_drift = 0, max_violation = 0, loss = 0, t_pin = 0,
+         max_pin_residual = 0;
   Vec3 K = Vec3::Zero();
   int switches = 0;
   while (s.t < 1.0) {
@@ -109,6 +110,10 @@ TEST(StepClimbDynamic, RollingWheelClimbsAStepAboutThePin) {
     if (w.contacts->phase(0) == ch4::WheelPhase::Corner) {
       max_pinned_drift = std::max(max_pinned_drift, std::abs(energyOf(w, s) - E_pinned));
       EXPECT_NEAR((s.q.head<3>() - K).norm(), w.r, 1e-6);  // turning about the pin
+      // The pin's reaction is the only force besides the weight: F = m (a - g).
+      const Vec3 F = sim.lambda().segment<3>(w.sys.constraintRow(w.contacts->active(0)));
+      const Vec3 a_G = sim.acceleration().head<3>();
+      max_pin_residual = std::max(max_pin_residual, (F - w.m * (a_G - Vec3(0, -9.81, 0))).norm());
     }
   }
   ASSERT_EQ(switches, 2);
@@ -121,6 +126,7 @@ TEST(StepClimbDynamic, RollingWheelClimbsAStepAboutThePin) {
   EXPECT_NEAR(loss, 0.5 * I_pin * (omega_minus * omega_minus - omega_expected * omega_expected), 1e-4 * loss);
   EXPECT_LT(max_pinned_drift, 1e-4 * E_pinned);
   EXPECT_LT(max_violation, 1e-8);
+  EXPECT_LT(max_pin_residual, 1e-6 * w.m * 9.81);
   // On top: rolling at the speed the pinned phase's energy leaves, at height h + r.
   EXPECT_NEAR(s.q[1], h + w.r, 1e-8);
   const double v_top = s.v[0];
@@ -133,7 +139,8 @@ TEST(StepClimbDynamic, RollingWheelClimbsAStepAboutThePin) {
 // whose impulse acts at the wall contact point, level with the centre: the
 // spin momentum I omega is kept, so omega+ = omega- I / (I + m r^2), and the
 // wheel rolls up the wall; with too little energy it stops below the corner
-// (energy conserved on the wall: rise = v+^2 (I + m r^2) / (2 g m r^2)).
+// (energy conserved on the wall: rise = v+^2 (I + m r^2) / (2 g m r^2)) and
+// rolls back down onto the ground.
 TEST(StepClimbDynamic, RollingWheelMeetsAHighWallAndRollsUpIt) {
   RollingWheel w;
   const double v0 = 1.0, h = 0.5, edge = 0.5;
@@ -146,8 +153,15 @@ TEST(StepClimbDynamic, RollingWheelMeetsAHighWallAndRollsUpIt) {
   mbd::State s = w.sys.initialState();
   sim.initialize(s);
   double omega_plus = 0, E_wall = 0, y_max = 0, y_wall = 0;
+  int switches = 0;
   while (s.t < 1.2) {
     const ch4::RigidStepContacts::Advance a = w.contacts->advance(sim, s);
+    if (a.switches > 0 && ++switches == 2) {
+      // It rolled back down: the reverse switch puts it on the ground again.
+      ASSERT_EQ(w.contacts->phase(0), ch4::WheelPhase::Ground);
+      EXPECT_LT(s.q[1], w.r);
+      break;
+    }
     if (a.switches > 0) {
       ASSERT_EQ(w.contacts->phase(0), ch4::WheelPhase::Wall);
       EXPECT_NEAR(s.t, (edge - w.r) / v0, 1e-9);  // located
@@ -163,7 +177,7 @@ TEST(StepClimbDynamic, RollingWheelMeetsAHighWallAndRollsUpIt) {
       y_max = std::max(y_max, s.q[1]);
     }
   }
-  ASSERT_EQ(w.contacts->phase(0), ch4::WheelPhase::Wall);  // 0.5 m is out of reach
+  ASSERT_EQ(switches, 2);  // 0.5 m is out of reach: up the wall and back
   const double omega_minus = v0 / w.r;
   EXPECT_NEAR(omega_plus, omega_minus * w.I / (w.I + w.m * w.r * w.r), 1e-6 * omega_minus);
   const double v_plus = omega_plus * w.r;
@@ -184,9 +198,9 @@ const description::RoverDescription& dynamicRcp() {
 // omega_ref, T_lim not binding): the climb completes; the motors' and the
 // bogie torques' work equals the lift plus the kinetic energy change plus
 // what the impacts removed (the integrator's own dissipation small); hence the
-// motors did at least the lift; the pin takes at least the front wheel's
-// share of the load when it is placed; a larger front-to-middle bogie torque
-// lowers the front climb's peak torque.
+// motors did at least the lift; the pin pushes the front wheel up when it
+// is placed; a larger front-to-middle bogie torque
+// lowers the smallest T_lim that carries the front wheels onto the top.
 TEST(StepClimbDynamic, RcpClimbsTheLowStepWithTheWorkBalanced) {
   ch4::MotorLaw law;  // omega_ref 1.2 rad/s, k 100 N m s, T_lim 120 N m
   ch4::DynamicClimbOptions o;
@@ -208,5 +222,11 @@ TEST(StepClimbDynamic, RcpClimbsTheLowStepWithTheWorkBalanced) {
   ASSERT_TRUE(r30.completed);
   EXPECT_NEAR(r30.lift_energy, r30.weight * 0.1, 1e-3 * r30.weight * 0.1);
   EXPECT_LT(std::abs(r30.energy_residual), 0.02 * r30.lift_energy);
-  EXPECT_LT(r30.peak_front_climb_front, r0.peak_front_climb_front);
+  ch4::DynamicClimbOptions front = o;
+  front.goal = ch4::DynamicClimbOptions::Goal::FrontClimb;
+  const double need0 = ch4::dynamicRequiredTorque(description::applyDesignParameters(dynamicRcp(), {{"bogie_torque_Nm", 0.0}}),
+                                                  0.1, law, front, 0.0, 120.0, 1.0);
+  const double need30 = ch4::dynamicRequiredTorque(
+      description::applyDesignParameters(dynamicRcp(), {{"bogie_torque_Nm", -30.0}}), 0.1, law, front, 0.0, 120.0, 1.0);
+  EXPECT_LT(need30, need0 - 2.0);
 }
