@@ -218,7 +218,8 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
     if (s < 0 || centreOf(rover.wheels[k]).z() > centreOf(rover.wheels[static_cast<std::size_t>(s)]).z())
       s = static_cast<int>(k);
   }
-  if (shown[kMiddle] < 0) throw InputError(rover.file, 0, "wheels", "the step climb needs middle wheels");
+  if (shown[kMiddle] < 0 || shown[kRear] < 0)
+    throw InputError(rover.file, 0, "wheels", "the step climb needs front, middle and rear wheels (by their x)");
 
   // ---- motors: Eq. (4.4) on the front and middle wheels, rear unpowered (L1383).
   desc::RoverDescription d = rover;
@@ -318,7 +319,7 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
   auto motorOf = [&](int wheel) -> std::size_t {
     for (std::size_t m = 0; m < motor_wheel.size(); ++m)
       if (motor_wheel[m] == wheel) return m;
-    throw std::logic_error("dynamicStepClimb: no motor on a front or middle wheel");
+    throw InputError(rover.file, 0, "motors", "the step climb needs a motor on every front and middle wheel");
   };
   const std::size_t m_front = motorOf(shown[kFront]), m_middle = motorOf(shown[kMiddle]);
   auto motorPower = [&]() {
