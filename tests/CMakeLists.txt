@@ -39,6 +39,7 @@ set(ROVER_UNITY_SKIP
   rovers/RcpStaticsTest.cpp
   rovers/RoverSimTest.cpp
   studies/RunLockTest.cpp
+  studies/StepClimbDynamicTest.cpp
   terramechanics/RegimesTest.cpp
   terramechanics/SingleWheelToolTest.cpp
   wheelsoil/WheelSoilJacobianTest.cpp
