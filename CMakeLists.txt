@@ -26,6 +26,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RoverDependencies)
 include(RoverVersion)
 include(RoverModule)
+include(RoverPch)
 
 add_library(rover_warnings INTERFACE)
 target_compile_options(rover_warnings INTERFACE -Wall -Wextra)

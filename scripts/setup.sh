@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   g++ make cmake git pkg-config          # toolchain (CMake 3.25, GCC 12)
+  ninja-build                            # Ninja: the generator of a new build tree (scripts/build.sh)
   libeigen3-dev                          # linear algebra (dense + sparse)
   libnlopt-cxx-dev                       # NLopt: derivative-free / SLSQP optimizers
   coinor-libipopt-dev                    # Ipopt: interior-point NLP solver

@@ -29,12 +29,16 @@ set_target_properties(studies_main PROPERTIES EXPORT_NAME studies_main OUTPUT_NA
 
 # One object library per study (compiled once), linked into the study's own
 # executable, the index and the MPI runner.
+# Their precompiled header (cmake/RoverPch.cmake), built once, reused by all.
+rover_pch_target(rover_pch_studies HEADERS <nlohmann/json.hpp> <rover/core/Error.hpp> <rover/studies/Study.hpp>
+  LINK studies_framework rover_warnings)
 set(ROVER_PREDEFINED_STUDIES)
 set(ROVER_ALL_STUDIES)
 function(rover_add_study src)
   get_filename_component(name ${src} NAME_WE)
   add_library(study_${name} OBJECT ${src})
   target_link_libraries(study_${name} PUBLIC studies_framework PRIVATE rover_warnings)
+  rover_pch_reuse(study_${name} rover_pch_studies)
   add_executable(${name} $<TARGET_OBJECTS:study_${name}>)
   target_link_libraries(${name} PRIVATE studies_main studies_framework)
 endfunction()

@@ -56,12 +56,24 @@ function(rover_add_test_suite name dir)
     ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   set_target_properties(${name} PROPERTIES
     UNITY_BUILD ${ROVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${ROVER_UNITY_TESTS_BATCH})
+  set(batched 0)
+  set(units 0)
   foreach(src ${sources})
     file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
-    if(rel IN_LIST ROVER_UNITY_SKIP)
+    if(rel IN_LIST ROVER_UNITY_SKIP OR NOT ROVER_UNITY_TESTS)
       set_source_files_properties(${src} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+      math(EXPR units "${units} + 1")
+    else()
+      math(EXPR batched "${batched} + 1")
     endif()
   endforeach()
+  math(EXPR units "${units} + (${batched} + ${ROVER_UNITY_TESTS_BATCH} - 1) / ${ROVER_UNITY_TESTS_BATCH}")
+  # The suite's own precompiled header (cmake/RoverPch.cmake): GoogleTest and
+  # Eigen parsed once per suite instead of once per compiled unit. It costs
+  # about one unit's parse, so only suites of three units or more get one.
+  if(ROVER_PCH AND units GREATER_EQUAL 3)
+    target_precompile_headers(${name} PRIVATE ${ROVER_PCH_COMMON_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
 endfunction()
 
