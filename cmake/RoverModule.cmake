@@ -4,13 +4,6 @@
 # Adding a tool to a module = one source file; re-run cmake.
 function(rover_add_apps library)
   file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
-  # One precompiled header per module for its tools (cmake/RoverPch.cmake):
-  # CLI11 and nlohmann-json are parsed once, not in every tool.
-  list(LENGTH app_sources n_apps)
-  if(n_apps GREATER 1)
-    rover_pch_target(rover_pch_tools_${library} HEADERS <CLI/CLI.hpp> <nlohmann/json.hpp>
-      LINK ${library} rover_cli rover_warnings DEFINITIONS ROVER_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-  endif()
   foreach(app_src ${app_sources})
     get_filename_component(app ${app_src} NAME_WE)
     add_executable(${app} ${app_src})
@@ -18,8 +11,5 @@ function(rover_add_apps library)
     target_link_libraries(${app} PRIVATE ${library} rover_cli rover_warnings)
     # Tools find shipped data by name (a soil "A" is data/soils/A.toml).
     target_compile_definitions(${app} PRIVATE ROVER_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-    if(n_apps GREATER 1)
-      rover_pch_reuse(${app} rover_pch_tools_${library})
-    endif()
   endforeach()
 endfunction()

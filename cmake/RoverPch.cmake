@@ -4,10 +4,11 @@
 # third-party and widely included headers once and force-includes them:
 #   - the studies: one PCH (target rover_pch_studies) reused by every study
 #     object library (REUSE_FROM: the studies have identical compile flags);
-#   - the tools: one PCH per module (rover_pch_tools_<library>) reused by the
-#     module's tools (CLI11 and nlohmann-json, parsed in every tool otherwise);
-#   - the test suites: one PCH per suite (the suites differ in flags, e.g.
-#     -fopenmp, so a PCH cannot be shared), reused by each unity batch.
+#   - the test suites of many compiled units: one PCH per suite (the suites
+#     differ in flags, e.g. -fopenmp, so a PCH cannot be shared).
+# A PCH costs 10-12 CPU s to build and saves 1-2.5 s per unit that uses it
+# (measured, README "Build, install and build time"): the tools (2-3 per
+# module) have none, it would cost more than it saves.
 # ccache 4.7 (Debian 12) does not cache a compile that uses a PCH unless its
 # sloppiness settings are changed, so the development worktrees, which share a
 # ccache, keep it off; a fresh clone (no launcher) gets it.
@@ -21,10 +22,10 @@ option(ROVER_PCH "Precompiled headers for the studies, tools and test suites" ${
 # Headers every consumer may see force-included: standard library, Eigen and
 # the given extra ones. Project headers are kept few (they are include-guarded,
 # so force-including them changes nothing but the parse cost).
-set(ROVER_PCH_COMMON_HEADERS
+set(ROVER_PCH_STD_HEADERS
   <algorithm> <cmath> <cstdio> <filesystem> <fstream> <functional> <iostream> <limits>
-  <map> <memory> <optional> <set> <sstream> <string> <string_view> <utility> <vector>
-  <Eigen/Core> <Eigen/Geometry>)
+  <map> <memory> <optional> <set> <sstream> <string> <string_view> <utility> <vector>)
+set(ROVER_PCH_COMMON_HEADERS ${ROVER_PCH_STD_HEADERS} <Eigen/Core> <Eigen/Geometry>)
 
 set(_rover_pch_src ${CMAKE_BINARY_DIR}/rover_pch.cpp)
 file(CONFIGURE OUTPUT ${_rover_pch_src} CONTENT "// translation unit that only builds a precompiled header\n")

@@ -44,6 +44,7 @@ set(ROVER_UNITY_SKIP
   wheelsoil/WheelSoilLateralTest.cpp
 )
 
+set(ROVER_PCH_MIN_UNITS 8)
 function(rover_add_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
@@ -69,10 +70,16 @@ function(rover_add_test_suite name dir)
   endforeach()
   math(EXPR units "${units} + (${batched} + ${ROVER_UNITY_TESTS_BATCH} - 1) / ${ROVER_UNITY_TESTS_BATCH}")
   # The suite's own precompiled header (cmake/RoverPch.cmake): GoogleTest and
-  # Eigen parsed once per suite instead of once per compiled unit. It costs
-  # about one unit's parse, so only suites of three units or more get one.
-  if(ROVER_PCH AND units GREATER_EQUAL 3)
-    target_precompile_headers(${name} PRIVATE ${ROVER_PCH_COMMON_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+  # Eigen parsed once per suite instead of once per compiled unit. Building it
+  # costs 10-12 CPU s and it saves 1-2.5 s per unit, so only suites of
+  # ROVER_PCH_MIN_UNITS compiled units or more get one (rovers_tests today).
+  # (rover::core has no Eigen: its suite would get the standard headers only.)
+  if(ROVER_PCH AND units GREATER_EQUAL ROVER_PCH_MIN_UNITS)
+    if(name STREQUAL "core_tests")
+      target_precompile_headers(${name} PRIVATE ${ROVER_PCH_STD_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+    else()
+      target_precompile_headers(${name} PRIVATE ${ROVER_PCH_COMMON_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+    endif()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
 endfunction()
