@@ -46,6 +46,7 @@ set(ROVER_UNITY_SKIP
   wheelsoil/WheelSoilLateralTest.cpp
 )
 
+set(ROVER_PCH_MIN_UNITS 8)
 function(rover_add_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
@@ -58,12 +59,30 @@ function(rover_add_test_suite name dir)
     ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   set_target_properties(${name} PROPERTIES
     UNITY_BUILD ${ROVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${ROVER_UNITY_TESTS_BATCH})
+  set(batched 0)
+  set(units 0)
   foreach(src ${sources})
     file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
-    if(rel IN_LIST ROVER_UNITY_SKIP)
+    if(rel IN_LIST ROVER_UNITY_SKIP OR NOT ROVER_UNITY_TESTS)
       set_source_files_properties(${src} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+      math(EXPR units "${units} + 1")
+    else()
+      math(EXPR batched "${batched} + 1")
     endif()
   endforeach()
+  math(EXPR units "${units} + (${batched} + ${ROVER_UNITY_TESTS_BATCH} - 1) / ${ROVER_UNITY_TESTS_BATCH}")
+  # The suite's own precompiled header (cmake/RoverPch.cmake): GoogleTest and
+  # Eigen parsed once per suite instead of once per compiled unit. Building it
+  # costs 10-12 CPU s and it saves 1-2.5 s per unit, so only suites of
+  # ROVER_PCH_MIN_UNITS compiled units or more get one (rovers_tests today).
+  # (rover::core has no Eigen: its suite would get the standard headers only.)
+  if(ROVER_PCH AND units GREATER_EQUAL ROVER_PCH_MIN_UNITS)
+    if(name STREQUAL "core_tests")
+      target_precompile_headers(${name} PRIVATE ${ROVER_PCH_STD_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+    else()
+      target_precompile_headers(${name} PRIVATE ${ROVER_PCH_COMMON_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+    endif()
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
 endfunction()
 
