@@ -4,13 +4,14 @@
 //   rover_sim --rover FILE [--soil NAME|FILE] [--terrain flat|slope:DEG|step:H|heightfield:FILE]
 //             [--ground soft|rigid] [--duration S] [--at-rest] [--set NAME=VALUE ...]
 //             [--configuration NAME] [--body-velocity V] [--out DIR] [--describe] [--list-params]
-//             [--step H] [--settle S] [--settle-step H] [--max-iterations N] [--damping C_Z]
-//             [--quasi-static]
+//             [--step H] [--start settle|quasi-static] [--settle S] [--settle-step H]
+//             [--max-iterations N] [--damping C_Z] [--quasi-static]
 //
 // Writes DIR/history.csv, DIR/summary.json and the plots normal_forces.* and
 // slip.* (Figs. 4.28-4.29); --quasi-static solves the steady state without
 // time stepping (QuasiStaticRover.hpp) and writes DIR/summary.json only, with
-// the same keys (steady_state.criterion "quasi-static", realtime_factor null);
+// the same keys (steady_state.criterion "quasi-static", realtime_factor null;
+// one summary.json writer for both);
 // --describe prints the assembled model as JSON on
 // stdout and runs nothing; --list-params prints the design parameters.
 // Exit status: 0; 1 when the computation fails (state not finite); 2 for a
@@ -24,6 +25,8 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sys/resource.h>
 
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/CommandLine.hpp"
@@ -99,7 +102,6 @@ json quasiStaticSummary(const RoverDescription& d, const BuildOptions& bo, const
   sum["drawbar_pull_N"] = std::isfinite(r.drawbar_pull_N) ? json(r.drawbar_pull_N) : json(nullptr);
   sum["steady_state"] = {{"reached", true}, {"from_s", nullptr}, {"to_s", nullptr}, {"criterion", "quasi-static"}};
   sum["equations"] = model.equations();
-  sum["realtime_factor"] = nullptr;  // nothing is simulated
   sum["duration_s"] = nullptr;
   sum["step_s"] = nullptr;
   sum["settle"] = nullptr;
@@ -111,6 +113,69 @@ json quasiStaticSummary(const RoverDescription& d, const BuildOptions& bo, const
                          {"lateral_force_N", r.lateral_force_N}, {"yaw_moment_Nm", r.yaw_moment_Nm},
                          {"unknowns", unknowns}};
   return sum;
+}
+
+/// CPU time of this process and of its waited-for children (gnuplot) [s].
+double processCpuSeconds() {
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  rusage self{}, children{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &children);
+  return seconds(self.ru_utime) + seconds(self.ru_stime) + seconds(children.ru_utime) + seconds(children.ru_stime);
+}
+
+void makeOutputDirectory(const std::string& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError("--out " + out_dir + ": cannot be created (" + ec.message() + ")");
+}
+
+/// DIR/history.csv (README rover_sim, Outputs).
+void writeHistory(const fs::path& file, const SimulationResult& r) {
+  AtomicFile f(file);
+  std::vector<std::string> head{"time_s"};
+  for (const std::string& w : r.wheel_names)
+    for (const char* q : {"normal_N", "traction_N", "resistance_N", "resisting_torque_Nm", "slip", "sinkage_m",
+                          "pass", "motor_torque_Nm"})
+      head.push_back(w + "." + q);
+  for (const char* q : {"body_x_m", "body_y_m", "body_z_m", "body_e1", "body_e2", "body_e3", "body_e0",
+                        "rover_slip", "drawbar_pull_N", "nfd_N"})
+    head.emplace_back(q);
+  writeCsvRow(f.stream(), head);
+  std::vector<std::string> row;
+  for (const Sample& x : r.history) {
+    row.clear();
+    row.push_back(formatNumber(x.t));
+    for (const auto& w : x.wheels)
+      for (double v : {w.normal, w.traction, w.resistance, w.torque, w.slip, w.sinkage,
+                       static_cast<double>(w.pass), w.motor_torque})
+        row.push_back(formatNumber(v));
+    for (double v : {x.position.x(), x.position.y(), x.position.z(), x.orientation.x(), x.orientation.y(),
+                     x.orientation.z(), x.orientation.w(), x.rover_slip, x.drawbar_pull, x.nfd_sample})
+      row.push_back(formatNumber(v));
+    writeCsvRow(f.stream(), row);
+  }
+  f.commit();
+}
+
+/// normal_forces.* and slip.* (Figs. 4.28-4.29).
+void writeFigures(const std::string& out_dir, const std::string& rover, const SimulationResult& r) {
+  PlotSpec pn{"Wheel normal forces (" + rover + ")", "Time t [s]", "Normal force F_n [N]", {}, "top right", {}};
+  PlotSpec ps{"Wheel slip (" + rover + ")", "Time t [s]", "Slip s [-]", {}, "top right", {}};
+  for (std::size_t k = 0; k < r.wheel_names.size(); ++k) {
+    PlotSeries a{r.wheel_names[k], {}, {}, "lines", 1}, b = a;
+    for (const Sample& x : r.history) {
+      a.x.push_back(x.t);
+      a.y.push_back(x.wheels[k].normal);
+      b.x.push_back(x.t);
+      b.y.push_back(x.wheels[k].slip);
+    }
+    pn.series.push_back(std::move(a));
+    ps.series.push_back(std::move(b));
+  }
+  // One gnuplot process for both figures (its start-up is a fair part of the
+  // tool's wall time on a 10 s run).
+  writePlots(out_dir, {{"normal_forces", std::move(pn)}, {"slip", std::move(ps)}});
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -158,8 +223,9 @@ json describe(const RoverDescription& d, const RoverModel& m) {
 int main(int argc, char** argv) {
   return runMain("rover_sim", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuSeconds();
     CLI::App app{"Simulates a rover description file in the multibody engine on soft soil or rigid ground."};
-    std::string file, soil_arg, terrain_arg = "flat", ground_arg, configuration, out_dir;
+    std::string file, soil_arg, terrain_arg = "flat", ground_arg, configuration, out_dir, start_arg = "quasi-static";
     std::vector<std::string> sets;
     double duration = 10.0, body_velocity = std::nan("");
     double damping = std::nan(""), v_eps = std::nan("");
@@ -180,7 +246,10 @@ int main(int argc, char** argv) {
     app.add_flag("--describe", want_describe, "print the assembled model as JSON and run nothing");
     app.add_flag("--list-params", list, "print the design parameters (name unit default min max description)");
     app.add_option("--step", so.integrator.step, "integration step h [s]");
-    app.add_option("--settle", so.settle_s, "soft soil: start-up phase at --settle-step [s]");
+    app.add_option("--start", start_arg,
+                   "soft soil: quasi-static (default: the quasi-static at-rest pose, no settling phase) | settle (the "
+                   "design pose, then --settle s at --settle-step); README rover_sim, Soft-soil start-up");
+    app.add_option("--settle", so.settle_s, "soft soil, --settle-start: start-up phase at --settle-step [s]");
     app.add_option("--settle-step", so.settle_step, "step of the start-up phase [s]");
     app.add_option("--max-iterations", so.integrator.max_iterations, "corrector iteration cap");
     so.integrator.absolute_tolerance = 1e-12;
@@ -215,6 +284,12 @@ int main(int argc, char** argv) {
       throw InputError("--max-iterations: must be in [1, 1000]");
     if (!std::isnan(body_velocity)) checkRange("--body-velocity", body_velocity, -5.0, 5.0, "m/s");
     if (!std::isnan(damping)) checkRange("--damping", damping, 0.0, 1e7, "N s/m");
+    if (start_arg == "settle")
+      so.start = SimulationOptions::Start::Settle;
+    else if (start_arg == "quasi-static")
+      so.start = SimulationOptions::Start::QuasiStatic;
+    else
+      throw InputError("--start " + start_arg + ": expected settle or quasi-static");
     so.duration = duration;
     if (!std::isnan(v_eps)) checkRange("--speed-regularization", v_eps, 1e-6, 1.0, "m/s");
 
@@ -262,109 +337,73 @@ int main(int argc, char** argv) {
     const std::vector<std::string> files = quasi_static ? std::vector<std::string>{"summary.json"}
                                                         : std::vector<std::string>{"history.csv", "summary.json"};
     checkOutputDirectory("--out", out_dir, files);
-    if (quasi_static) {
-      json sum = quasiStaticSummary(d, bo, model, at_rest);
-      sum["rover"] = d.name;
-      sum["file"] = d.file;
-      sum["ground"] = toString(model.ground);
-      sum["terrain"] = terrain_arg;
-      sum["at_rest"] = at_rest;
-      sum["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      sum["notes"] = model.notes;
-      std::error_code ec;
-      fs::create_directories(out_dir, ec);
-      if (ec) throw InputError("--out " + out_dir + ": cannot be created (" + ec.message() + ")");
-      writeFileAtomic(fs::path(out_dir) / "summary.json", sum.dump(2) + "\n");
-      return 0;
-    }
-    for (const std::string& n : model.notes) std::cerr << "rover_sim: note: " << n << "\n";
-    if (duration > 3.0)
-      so.progress = [duration](double t) { std::fprintf(stderr, "rover_sim: t = %.0f / %.0f s\n", t, duration); };
 
-    const SimulationResult r = simulateRover(d, model, so);
-
-    // ---- output (written only after the run succeeded)
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw InputError("--out " + out_dir + ": cannot be created (" + ec.message() + ")");
-    {
-      AtomicFile f(fs::path(out_dir) / "history.csv");
-      std::vector<std::string> head{"time_s"};
-      for (const std::string& w : r.wheel_names)
-        for (const char* q : {"normal_N", "traction_N", "resistance_N", "resisting_torque_Nm", "slip", "sinkage_m",
-                              "pass", "motor_torque_Nm"})
-          head.push_back(w + "." + q);
-      for (const char* q : {"body_x_m", "body_y_m", "body_z_m", "body_e1", "body_e2", "body_e3", "body_e0",
-                            "rover_slip", "drawbar_pull_N", "nfd_N"})
-        head.emplace_back(q);
-      writeCsvRow(f.stream(), head);
-      std::vector<std::string> row;
-      for (const Sample& x : r.history) {
-        row.clear();
-        row.push_back(formatNumber(x.t));
-        for (const auto& w : x.wheels)
-          for (double v : {w.normal, w.traction, w.resistance, w.torque, w.slip, w.sinkage,
-                           static_cast<double>(w.pass), w.motor_torque})
-            row.push_back(formatNumber(v));
-        for (double v : {x.position.x(), x.position.y(), x.position.z(), x.orientation.x(), x.orientation.y(),
-                         x.orientation.z(), x.orientation.w(), x.rover_slip, x.drawbar_pull, x.nfd_sample})
-          row.push_back(formatNumber(v));
-        writeCsvRow(f.stream(), row);
-      }
-      f.commit();
-    }
-    PlotSpec pn{"Wheel normal forces (" + d.name + ")", "Time t [s]", "Normal force F_n [N]", {}, "top right", {}};
-    PlotSpec ps{"Wheel slip (" + d.name + ")", "Time t [s]", "Slip s [-]", {}, "top right", {}};
-    for (std::size_t k = 0; k < r.wheel_names.size(); ++k) {
-      PlotSeries a{r.wheel_names[k], {}, {}, "lines", 1}, b = a;
-      for (const Sample& x : r.history) {
-        a.x.push_back(x.t);
-        a.y.push_back(x.wheels[k].normal);
-        b.x.push_back(x.t);
-        b.y.push_back(x.wheels[k].slip);
-      }
-      pn.series.push_back(std::move(a));
-      ps.series.push_back(std::move(b));
-    }
-    // One gnuplot process for both figures (its start-up is a fair part of the
-    // tool's wall time on a 10 s run).
-    writePlots(out_dir, {{"normal_forces", std::move(pn)}, {"slip", std::move(ps)}});
-
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    // One summary.json for both branches: the common keys here, each branch
+    // its own, written once at the end (after every other output).
     json sum;
     sum["rover"] = d.name;
     sum["file"] = d.file;
     sum["ground"] = toString(model.ground);
     sum["terrain"] = terrain_arg;
     sum["at_rest"] = at_rest;
-    sum["duration_s"] = r.simulated_s;
-    sum["step_s"] = so.integrator.step;
-    sum["settle"] = {{"duration_s", model.soil ? so.settle_s : 0.0}, {"step_s", so.settle_step}};
-    const SteadyState& st = r.steady;
-    for (std::size_t k = 0; k < r.wheel_names.size(); ++k) {
-      const auto& w = st.wheels.at(k);
-      sum["wheels"].push_back({{"name", r.wheel_names[k]},
-                               {"normal_force_N", w.normal},
-                               {"slip", w.slip},
-                               {"sinkage_m", w.sinkage},
-                               {"drawbar_pull_N", w.drawbar},
-                               {"motor_torque_Nm", w.motor_torque},
-                               {"pass", w.pass}});
+    std::vector<std::string> notes = model.notes;
+    std::optional<double> simulated_s;  // none: nothing is simulated (--quasi-static)
+    if (quasi_static) {
+      sum.update(quasiStaticSummary(d, bo, model, at_rest));
+      makeOutputDirectory(out_dir);
+    } else {
+      for (const std::string& n : model.notes) std::cerr << "rover_sim: note: " << n << "\n";
+      if (duration > 3.0)
+        so.progress = [duration](double t) { std::fprintf(stderr, "rover_sim: t = %.0f / %.0f s\n", t, duration); };
+      const SimulationResult r = simulateRover(d, model, so);
+      for (const std::string& n : r.notes) std::cerr << "rover_sim: note: " << n << "\n";
+      notes.insert(notes.end(), r.notes.begin(), r.notes.end());
+      // ---- output (written only after the run succeeded)
+      makeOutputDirectory(out_dir);
+      writeHistory(fs::path(out_dir) / "history.csv", r);
+      writeFigures(out_dir, d.name, r);
+      simulated_s = r.simulated_s;
+      sum["duration_s"] = r.simulated_s;
+      sum["step_s"] = so.integrator.step;
+      sum["start"] = r.start;
+      sum["settle"] = {{"duration_s", r.settle_s}, {"step_s", so.settle_step}};
+      const SteadyState& st = r.steady;
+      for (std::size_t k = 0; k < r.wheel_names.size(); ++k) {
+        const auto& w = st.wheels.at(k);
+        sum["wheels"].push_back({{"name", r.wheel_names[k]},
+                                 {"normal_force_N", w.normal},
+                                 {"slip", w.slip},
+                                 {"sinkage_m", w.sinkage},
+                                 {"drawbar_pull_N", w.drawbar},
+                                 {"motor_torque_Nm", w.motor_torque},
+                                 {"pass", w.pass}});
+      }
+      sum["nfd_sample_N"] = st.nfd_sample;
+      sum["nfd_population_N"] = st.nfd_population;
+      sum["slip"] = st.rover_slip;
+      sum["drawbar_pull_N"] = model.drive ? json(st.drawbar_pull) : json(nullptr);
+      sum["steady_state"] = {{"reached", st.reached}, {"from_s", st.from_s}, {"to_s", st.to_s},
+                             {"criterion", st.criterion}};
+      sum["equations"] = r.equations;
+      sum["solver"] = {{"steps", r.stats.steps},
+                       {"evaluations", r.stats.evaluations},
+                       {"corrector_cap_hits", r.stats.corrector_cap_hits},
+                       {"factorizations", r.stats.factorizations},
+                       {"corrector_iterations", r.stats.corrector_iterations},
+                       {"newton_iterations", r.stats.newton_iterations},
+                       {"corrector_switches", r.stats.corrector_switches},
+                       {"corrector_returns", r.stats.corrector_returns},
+                       {"redone_steps", r.stats.redone_steps}};
     }
-    sum["nfd_sample_N"] = st.nfd_sample;
-    sum["nfd_population_N"] = st.nfd_population;
-    sum["slip"] = st.rover_slip;
-    sum["drawbar_pull_N"] = model.drive ? json(st.drawbar_pull) : json(nullptr);
-    sum["steady_state"] = {{"reached", st.reached}, {"from_s", st.from_s}, {"to_s", st.to_s},
-                           {"criterion", st.criterion}};
-    sum["equations"] = r.equations;
-    sum["realtime_factor"] = r.simulated_s / wall;
+    // Wall and CPU time of the whole tool, output and gnuplot included (the
+    // CPU time is the one to compare on a loaded machine).
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double cpu = processCpuSeconds() - cpu0;
     sum["wall_time_s"] = wall;
-    sum["solver"] = {{"steps", r.stats.steps},
-                     {"evaluations", r.stats.evaluations},
-                     {"corrector_cap_hits", r.stats.corrector_cap_hits},
-                     {"factorizations", r.stats.factorizations}};
-    sum["notes"] = model.notes;
+    sum["cpu_time_s"] = cpu;
+    sum["realtime_factor"] = simulated_s ? json(*simulated_s / wall) : json(nullptr);
+    sum["realtime_factor_cpu"] = simulated_s ? json(*simulated_s / cpu) : json(nullptr);
+    sum["notes"] = notes;
     writeFileAtomic(fs::path(out_dir) / "summary.json", sum.dump(2) + "\n");
     return 0;
   });

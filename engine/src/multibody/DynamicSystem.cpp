@@ -1,6 +1,7 @@
 #include "rover/multibody/DynamicSystem.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace rover::mbd {
@@ -66,14 +67,18 @@ struct Kernels {
                         Eigen::VectorXd& y) {
     const int bs = size(l);
     using Vec = Eigen::Matrix<double, BS, 1>;
+    // Slots outer, rows inner: each slot's block of x is loaded once (into
+    // registers for BS = 6) for all rows of the row block, not once per row.
+    // The sum over the slots keeps its order, so y is bit for bit the same.
+    using XBlock = std::conditional_t<BS == Eigen::Dynamic, Eigen::Map<const Vec>, Vec>;
     for (std::size_t c = 0; c < l.row_blocks.size(); ++c) {
       const auto& rb = l.row_blocks[c];
-      for (int r = 0; r < rb.rows; ++r) {
-        double acc = 0.0;
-        for (int s = rb.first_slot; s < rb.first_slot + rb.num_slots; ++s)
-          acc += Eigen::Map<const Vec>(t.A.data() + l.slot_offset[s] + r * bs, bs)
-                     .dot(Eigen::Map<const Vec>(x.data() + l.slot_block[s] * bs, bs));
-        y[rb.row + r] = acc;
+      double* yr = y.data() + rb.row;
+      for (int r = 0; r < rb.rows; ++r) yr[r] = 0.0;
+      for (int s = rb.first_slot; s < rb.first_slot + rb.num_slots; ++s) {
+        const XBlock xb(Eigen::Map<const Vec>(x.data() + l.slot_block[s] * bs, bs));
+        const double* a = t.A.data() + l.slot_offset[s];
+        for (int r = 0; r < rb.rows; ++r) yr[r] += Eigen::Map<const Vec>(a + r * bs, bs).dot(xb);
       }
     }
   }

@@ -255,6 +255,16 @@ void Simulator::step(State& s) {
   }
   stats_.corrector_iterations += j;
   stats_.last_corrector_iterations = j;
+  if (iopt_.corrector == Corrector::Auto && iopt_.auto_return_steps > 0 && newton_active_) {
+    // Auto return rule (IntegratorOptions::auto_return_steps).
+    one_iteration_newton_steps_ = converged && j <= 1 ? one_iteration_newton_steps_ + 1 : 0;
+    if (one_iteration_newton_steps_ >= iopt_.auto_return_steps) {
+      newton_active_ = false;
+      newton_valid_ = newton_ready_ = false;  // a later switch starts from a fresh iteration matrix
+      one_iteration_newton_steps_ = 0;
+      ++stats_.corrector_returns;
+    }
+  }
   if (!converged) {
     ++stats_.corrector_cap_hits;
     std::ostringstream os;

@@ -75,7 +75,9 @@
 /// would have, estimated from the diagonal blocks max_b ||M_b^-1 K_bb||,
 /// exceeds auto_threshold (0.1: the fixed point would need > 8 iterations to
 /// reach 1e-8), or (b) a fixed-point step hits the cap or fails: that step
-/// is redone with Newton. Newton is then kept for the run. Otherwise (and
+/// is redone with Newton. Newton is then kept for the run (unless
+/// IntegratorOptions::auto_return_steps, opt-in, returns to the fixed point
+/// after that many steps in which Newton converged in one iteration). Otherwise (and
 /// always for DirectKKT, Baumgarte and minimal-coordinate systems) the fixed
 /// point, bit for bit as before.
 ///
@@ -130,6 +132,14 @@ struct IntegratorOptions {
   /// Auto: Newton when the fixed-point contraction predicted at the initial
   /// state exceeds this (see file comment).
   double auto_threshold = 0.1;
+  /// Auto, opt-in (0: off, the default: Newton is kept for the run): after
+  /// this many consecutive steps in which Newton, chosen by Auto, converged
+  /// in one corrector iteration (the predictor was already within the
+  /// tolerance, so the fixed point's contraction no longer matters), return
+  /// to the fixed point; rule (b) takes Newton back, with the failing step
+  /// redone, if the fixed point then fails. For runs whose Newton switch was
+  /// a start-up transient or the conservative estimate of rule (a).
+  int auto_return_steps = 0;
   int refactor_interval = 20;         ///< ALF: at most this many steps between factorizations of L
   bool refactor_each_iteration = false; ///< factor L at every corrector iteration (exact Newton-like)
   bool project_each_iteration = false;  ///< project inside the corrector loop too (Fig. B.2)
@@ -156,7 +166,8 @@ struct SimulatorStats {
   long numeric_jacobians = 0;      ///< element Jacobians obtained by central differences
   long newton_factorizations = 0;  ///< iteration-matrix factorizations (also in factorizations)
   long newton_fallbacks = 0;       ///< iteration matrices not positive definite (fixed-point steps until the next refresh)
-  long corrector_switches = 0;     ///< Auto: switches to Newton (0 or 1)
+  long corrector_switches = 0;     ///< Auto: switches to Newton (0 or 1; more with auto_return_steps)
+  long corrector_returns = 0;      ///< Auto: returns to the fixed point (auto_return_steps)
   long redone_steps = 0;           ///< Auto: fixed-point steps that hit the cap and were redone with Newton
   double auto_contraction = 0.0;   ///< Auto: the contraction estimate at the last initialize()
   int last_corrector_iterations = 0;
@@ -236,6 +247,7 @@ class Simulator {
   bool newton_ready_ = false;    // iteration matrix factored and usable
   bool newton_valid_ = false;    // iteration matrix computed for this run (possibly not PD)
   long steps_since_jacobian_ = 0;
+  long one_iteration_newton_steps_ = 0;  // Auto return rule (IntegratorOptions::auto_return_steps)
   ForceJacobian fj_;
   LeadMatrix newton_lead_;
   const BlockLayout* newton_layout_ = nullptr;

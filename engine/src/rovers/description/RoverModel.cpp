@@ -148,6 +148,7 @@ bool isSteeringJoint(const Joint& j) {
 
 RoverModel buildRoverModel(const RoverDescription& d, const BuildOptions& o) {
   RoverModel out;
+  out.options = o;
   out.system = std::make_unique<mbd::MultibodySystem>();
   mbd::MultibodySystem& sys = *out.system;
   out.ground = o.ground;

@@ -1,9 +1,11 @@
 #include "rover/rovers/description/RoverSimulation.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "rover/core/Error.hpp"
+#include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
 namespace rover::description {
@@ -12,6 +14,9 @@ namespace {
 
 // Below this wheel rim speed the wheels stand still and the rover slip is 0 [m/s].
 constexpr double kStillSpeed = 1e-4;
+// Quasi-static start: one-iteration Newton steps before the return to the
+// fixed point (two force-Jacobian intervals of the default options).
+constexpr int kAutoReturnSteps = 40;
 
 double sampleStd(const std::vector<double>& x, bool sample) {
   const auto p = static_cast<double>(x.size());
@@ -112,6 +117,48 @@ SteadyState steadyState(const std::vector<Sample>& h, double weight_N, const Sim
   return s;
 }
 
+namespace {
+
+// The quasi-static at-rest pose (RoverSimulation.hpp, Start::QuasiStatic)
+// written into s, or the reason it is not available.
+std::optional<std::string> quasiStaticStart(const RoverDescription& d, const RoverModel& m, mbd::State& s) {
+  const BuildOptions& bo = m.options;
+  if (bo.terrain.kind != TerrainSpec::Kind::Flat && bo.terrain.kind != TerrainSpec::Kind::Slope)
+    return std::string("the terrain is not a plane");
+  quasistatic::QuasiStaticScenario qs;
+  qs.slope_deg = bo.terrain.kind == TerrainSpec::Kind::Slope ? bo.terrain.slope_deg : 0.0;
+  qs.ground = ContactModel::Soil;
+  qs.soil = bo.soil;
+  qs.wheel_options = bo.wheel_options;
+  qs.gravity = bo.gravity;
+  qs.drive = quasistatic::QuasiStaticScenario::Drive::Rates;  // at rest: every wheel held, the body still
+  qs.wheel_rates.assign(d.wheels.size(), 0.0);
+  qs.body_velocity = 0.0;
+  qs.time_s = 0.0;  // internal torques and actuator forces as at the start of the run
+  quasistatic::QuasiStaticResult r;
+  try {
+    r = quasistatic::solveQuasiStatic(d, qs);
+  } catch (const Error& e) {
+    return std::string(e.what());
+  }
+  if (r.body_com_W.size() != d.bodies.size()) return std::string("no body placement in the quasi-static result");
+  for (std::size_t b = 0; b < d.bodies.size(); ++b) {
+    const int e = m.body[b].value();
+    const mbd::Quat R0(s.q.segment<4>(7 * e + 3));  // design-pose orientation (identity: frames parallel to W)
+    const mbd::Quat R = (r.body_rotation[b] * R0).normalized();
+    s.q.segment<3>(7 * e) = r.body_com_W[b];
+    s.q.segment<4>(7 * e + 3) = R.coeffs();
+    // The design-pose twist turned with the body (a wheel's prescribed spin
+    // stays about its axis); the simulator's initial projection makes it
+    // consistent with the constraints at the new pose.
+    s.v.segment<3>(6 * e) = r.body_rotation[b] * mbd::Vec3(s.v.segment<3>(6 * e));
+    s.v.segment<3>(6 * e + 3) = r.body_rotation[b] * mbd::Vec3(s.v.segment<3>(6 * e + 3));
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, const SimulationOptions& o) {
   const mbd::MultibodySystem& sys = *m.system;
   SimulationResult r;
@@ -121,9 +168,29 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
   mbd::IntegratorOptions iopt = o.integrator;
   const bool soft = m.soil.has_value();
   const double h = iopt.step;
-  if (soft && o.settle_s > 0.0) iopt.step = std::min(h, o.settle_step);
-  mbd::Simulator sim(sys, o.formulation, iopt);
   mbd::State s = sys.initialState();
+  double settle_s = soft ? o.settle_s : 0.0;
+  r.start = soft ? "settle" : "design pose";
+  if (soft && o.start == SimulationOptions::Start::QuasiStatic) {
+    if (const auto why = quasiStaticStart(d, m, s)) {
+      s = sys.initialState();
+      r.notes.push_back("quasi-static start not available (" + *why + "); settling phase of " +
+                        std::to_string(o.settle_s) + " s at " + std::to_string(o.settle_step) + " s instead");
+    } else {
+      r.start = "quasi-static";
+      settle_s = 0.0;
+      // At the sunk-in pose Auto's rule (a) takes Newton from t = 0 (its
+      // diagonal-block estimate ignores the constraints: 39 at t = 0, 2.6 in
+      // the RCP's steady climb, where the fixed point converges in about one
+      // iteration); once the start-up has passed, the fixed point is the
+      // cheaper step (RoverSimulation.hpp, README rover_sim "Speed").
+      if (iopt.corrector == mbd::Corrector::Auto && iopt.auto_return_steps == 0)
+        iopt.auto_return_steps = kAutoReturnSteps;
+    }
+  }
+  r.settle_s = settle_s;
+  if (settle_s > 0.0) iopt.step = std::min(h, o.settle_step);
+  mbd::Simulator sim(sys, o.formulation, iopt);
   const mbd::MultibodyData& data = sim.multibodyData();
   const wheelsoil::WheelSoilData* soil = soft ? &data.forceData<wheelsoil::WheelSoilData>(*m.soil) : nullptr;
 
@@ -187,7 +254,7 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
   bool switched = iopt.step == h;
   const double t_end = o.duration;
   while (s.t < t_end - 0.5 * sim.integratorOptions().step) {
-    if (!switched && s.t >= o.settle_s - 0.5 * sim.integratorOptions().step) {
+    if (!switched && s.t >= settle_s - 0.5 * sim.integratorOptions().step) {
       sim.integratorOptions().step = h;
       switched = true;
     }
@@ -206,7 +273,10 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
   }
   r.simulated_s = s.t;
   r.stats = sim.stats();
-  r.steady = steadyState(r.history, d.totalMass() * m.gravity_W.norm(), o);
+  SimulationOptions so = o;  // the windows start after the settling phase actually run
+  so.settle_s = settle_s;
+  so.progress = nullptr;
+  r.steady = steadyState(r.history, d.totalMass() * m.gravity_W.norm(), so);
   return r;
 }
 

@@ -819,6 +819,10 @@ QuasiStaticResult Problem::report(const State& x, int iterations, double residua
     else value = x.beta[static_cast<std::size_t>(m - 3)];
     out.unknowns.emplace_back(coord_names_[static_cast<std::size_t>(m)], value);
   }
+  for (std::size_t b = 0; b < nb_; ++b) {  // placed by evaluate() above
+    out.body_com_W.push_back(G_[b]);
+    out.body_rotation.emplace_back(pose_[b].R);
+  }
   if (V_free_) out.unknowns.emplace_back("V_m_s", x.V);
   if (lateral_) out.unknowns.emplace_back("v_y_m_s", x.v_y);
   for (std::size_t k = 0; k < nw_; ++k)

@@ -156,6 +156,7 @@ struct RoverModel {
   std::shared_ptr<const terrain::Terrain> terrain;  ///< soft ground only
   ContactModel ground = ContactModel::Soil;
   std::vector<std::string> notes;                 ///< mappings the user should know of
+  BuildOptions options;                           ///< what it was built with (simulateRover's quasi-static start)
   /// Constraint equations of the assembled model (rows of A).
   int equations() const;
 };

@@ -4,14 +4,33 @@
 /// phase, sampled history of the wheel quantities, and steady-state means
 /// (the engine side of the `rover_sim` tool).
 ///
-/// Start-up on soft soil. The rover starts at the design pose with its wheels
-/// touching the undisturbed surface, so it first sinks in. The trapezoidal
-/// fixed-point corrector can diverge at 1 ms while the stiff, velocity-
-/// dependent soil forces build up (README, Known limits), so the first
-/// `settle_s` seconds run at the smaller `settle_step` (as the Chapter 3
-/// model's start-up step does), then the run continues at `step`. All
-/// integrator options stay reachable (IntegratorOptions) so a Newton
-/// corrector can replace the fixed point when the engine has one.
+/// Start-up on soft soil (SimulationOptions::start).
+/// QuasiStatic (default): the rover starts in the pose of the quasi-static
+/// at-rest state (QuasiStaticRover.hpp with every wheel held and the body
+/// still, time shapes read at t = 0, the model's own soil, slope, gravity and
+/// wheel options): the wheels already sunk in to carry the weight, the bogies
+/// pitched, every body at rest except what the motors prescribe. The
+/// sinkage transient of a design-pose start is gone, so the run steps at
+/// `step` from t = 0 with no settling phase. What is left of the start-up is
+/// the spin-up of the wheels (the motors run at their rate from t = 0 while
+/// the body is still). At the sunk-in pose the Auto corrector's contraction
+/// estimate (Simulator.hpp, rule (a)) is far above its threshold (RCP on soil
+/// A at 10 deg: 39 at t = 0 and still 2.6 in the steady climb, where the
+/// fixed point converges in about one iteration: the diagonal-block bound
+/// ignores the constraints), so this start sets the opt-in
+/// IntegratorOptions::auto_return_steps (40): Newton through the start-up,
+/// the fixed point once Newton has converged in one iteration for 40 steps
+/// in a row, Newton again (the step redone) if the fixed point fails. When
+/// the quasi-static solve fails (no equilibrium at rest, a terrain that is
+/// not a plane, a description it cannot represent) the run falls back to
+/// Settle and says so in SimulationResult::notes.
+/// Settle: the rover starts at the design pose with its wheels touching the
+/// undisturbed surface, so it first sinks in. The trapezoidal fixed-point
+/// corrector can diverge at 1 ms while the stiff, velocity-dependent soil
+/// forces build up (README, Known limits), so the first `settle_s` seconds
+/// run at the smaller `settle_step` (as the Chapter 3 model's start-up step
+/// does), then the run continues at `step`.
+/// Both: all integrator options stay reachable (IntegratorOptions).
 ///
 /// Steady state (documented criterion, not a fixed time): the history is cut
 /// into consecutive windows of `window_s`; the run is steady from the start
@@ -37,10 +56,12 @@
 namespace rover::description {
 
 struct SimulationOptions {
+  enum class Start { QuasiStatic, Settle };  ///< soft-soil start-up (file comment)
+  Start start = Start::QuasiStatic;
   double duration = 10.0;        ///< [s]
   mbd::IntegratorOptions integrator;  ///< step = the main step h [s]
   mbd::FormulationOptions formulation;
-  double settle_s = 0.2;         ///< soft soil: start-up phase [s]
+  double settle_s = 0.2;         ///< soft soil, Start::Settle: start-up phase [s]
   double settle_step = 1e-4;     ///< its step [s]
   double sample_interval = 0.01; ///< history sampling [s]
   double window_s = 0.5;         ///< steady-state window [s]
@@ -79,6 +100,11 @@ struct SimulationResult {
   std::vector<Sample> history;
   SteadyState steady;
   int equations = 0;
+  /// The start taken: "quasi-static", "settle" (soft soil) or "design pose"
+  /// (rigid ground); a fallback from QuasiStatic to Settle is in notes.
+  std::string start;
+  double settle_s = 0.0;         ///< the settling phase actually run [s] (0 without)
+  std::vector<std::string> notes;
   double simulated_s = 0.0;
   mbd::SimulatorStats stats;
 };

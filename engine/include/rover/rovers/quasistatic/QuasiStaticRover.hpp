@@ -142,6 +142,13 @@ struct QuasiStaticResult {
   /// Named unknowns and their values (h_m, pitch_rad, roll_rad, <joint>_rad,
   /// V_m_s, v_y_m_s, <wheel>.omega_rad_s; rigid: <wheel>.normal_N).
   std::vector<std::pair<std::string, double>> unknowns;
+  /// Placement of every description body at the solution (description
+  /// order; empty on rigid ground, where the pose is the design pose): CoM
+  /// [m] and the rotation from the design pose (the engine body's R_WB, its
+  /// frame parallel to W at the design pose). A start for time stepping
+  /// (RoverSimulation.hpp, SimulationOptions::Start::QuasiStatic).
+  std::vector<Vec3> body_com_W;
+  std::vector<Eigen::Quaterniond> body_rotation;
   int iterations = 0;
   double residual = 0.0;  ///< max scaled residual at the solution [-]
   /// Max scaled residual at the start and after each Newton iteration (quadratic
