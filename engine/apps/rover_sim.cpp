@@ -104,6 +104,7 @@ json quasiStaticSummary(const RoverDescription& d, const BuildOptions& bo, const
   sum["equations"] = model.equations();
   sum["duration_s"] = nullptr;
   sum["step_s"] = nullptr;
+  sum["start"] = nullptr;
   sum["settle"] = nullptr;
   sum["solver"] = {{"newton_iterations", r.iterations}, {"residual", r.residual}};
   json unknowns = json::object();
@@ -225,7 +226,7 @@ int main(int argc, char** argv) {
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = processCpuSeconds();
     CLI::App app{"Simulates a rover description file in the multibody engine on soft soil or rigid ground."};
-    std::string file, soil_arg, terrain_arg = "flat", ground_arg, configuration, out_dir, start_arg = "quasi-static";
+    std::string file, soil_arg, terrain_arg = "flat", ground_arg, configuration, out_dir, start_arg = "settle";
     std::vector<std::string> sets;
     double duration = 10.0, body_velocity = std::nan("");
     double damping = std::nan(""), v_eps = std::nan("");
@@ -247,8 +248,8 @@ int main(int argc, char** argv) {
     app.add_flag("--list-params", list, "print the design parameters (name unit default min max description)");
     app.add_option("--step", so.integrator.step, "integration step h [s]");
     app.add_option("--start", start_arg,
-                   "soft soil: quasi-static (default: the quasi-static at-rest pose, no settling phase) | settle (the "
-                   "design pose, then --settle s at --settle-step); README rover_sim, Soft-soil start-up");
+                   "soft soil: settle (default: the design pose, then --settle s at --settle-step) | quasi-static (the "
+                   "quasi-static at-rest pose, no settling phase); README rover_sim, Soft-soil start-up");
     app.add_option("--settle", so.settle_s, "soft soil, --settle-start: start-up phase at --settle-step [s]");
     app.add_option("--settle-step", so.settle_step, "step of the start-up phase [s]");
     app.add_option("--max-iterations", so.integrator.max_iterations, "corrector iteration cap");

@@ -98,7 +98,6 @@ TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightAsTheSettledDynamicModel)
   o.wheel_options.speed_regularization = 0.02;
   const RoverModel m = buildRoverModel(d, o);
   SimulationOptions so;
-  so.start = SimulationOptions::Start::Settle;  // from the design pose: independent of the quasi-static pose
   so.duration = 2.0;
   so.integrator.absolute_tolerance = 1e-12;
   so.window_s = 0.25;

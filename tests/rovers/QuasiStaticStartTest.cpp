@@ -32,7 +32,6 @@ SimulationResult qsStartRun(const rover::description::RoverDescription& d, const
   so.start = start;
   so.duration = duration;
   so.integrator.absolute_tolerance = 1e-12;
-  so.window_s = 0.25;
   return simulateRover(d, m, so);
 }
 
@@ -44,17 +43,17 @@ TEST(QuasiStaticStart, StartsSunkInAndReachesTheSettledSteadyState) {
   slope.kind = TerrainSpec::Kind::Slope;
   slope.slope_deg = 10.0;
   const RoverModel m = qsStartModel(d, slope);
-  const SimulationResult qs = qsStartRun(d, m, SimulationOptions::Start::QuasiStatic, 2.5);
-  const SimulationResult st = qsStartRun(d, m, SimulationOptions::Start::Settle, 2.5);
+  const SimulationResult qs = qsStartRun(d, m, SimulationOptions::Start::QuasiStatic, 6.0);
+  const SimulationResult st = qsStartRun(d, m, SimulationOptions::Start::Settle, 6.0);
   EXPECT_EQ(qs.start, "quasi-static");
   EXPECT_EQ(qs.settle_s, 0.0);
   EXPECT_TRUE(qs.notes.empty());
   EXPECT_EQ(st.start, "settle");
   EXPECT_EQ(st.settle_s, 0.2);
-  // No settling phase: every step at h = 1 ms (2500), where the settled run
+  // No settling phase: every step at h = 1 ms (6000), where the settled run
   // takes 2000 steps of 0.1 ms first.
-  EXPECT_EQ(qs.stats.steps, 2500);
-  EXPECT_EQ(st.stats.steps, 2000 + 2300);
+  EXPECT_EQ(qs.stats.steps, 6000);
+  EXPECT_EQ(st.stats.steps, 2000 + 5800);
 
   // The first sample (t = 1 ms): the wheels are already in at the
   // quasi-static at-rest sinkage, where the design-pose start has barely
@@ -74,7 +73,7 @@ TEST(QuasiStaticStart, StartsSunkInAndReachesTheSettledSteadyState) {
   }
 
   // Same steady state as the settled start (measured: normal forces within
-  // 0.13 N of 16.5-533 N, slip within 2e-5 over 10 s; 2.5 s here).
+  // 0.13 N of 16.5-533 N, slip within 2e-5 over 10 s; 6 s here).
   ASSERT_TRUE(qs.steady.reached);
   ASSERT_TRUE(st.steady.reached);
   const double load = d.totalMass() * d.scenario.gravity / static_cast<double>(d.wheels.size());

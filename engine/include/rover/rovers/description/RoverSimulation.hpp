@@ -5,7 +5,7 @@
 /// (the engine side of the `rover_sim` tool).
 ///
 /// Start-up on soft soil (SimulationOptions::start).
-/// QuasiStatic (default): the rover starts in the pose of the quasi-static
+/// QuasiStatic (opt-in): the rover starts in the pose of the quasi-static
 /// at-rest state (QuasiStaticRover.hpp with every wheel held and the body
 /// still, time shapes read at t = 0, the model's own soil, slope, gravity and
 /// wheel options): the wheels already sunk in to carry the weight, the bogies
@@ -23,8 +23,11 @@
 /// in a row, Newton again (the step redone) if the fixed point fails. When
 /// the quasi-static solve fails (no equilibrium at rest, a terrain that is
 /// not a plane, a description it cannot represent) the run falls back to
-/// Settle and says so in SimulationResult::notes.
-/// Settle: the rover starts at the design pose with its wheels touching the
+/// Settle and says so in SimulationResult::notes. Not the default yet: the
+/// RCP at rest on soil A started from this pose drifts out of port-starboard
+/// symmetry (0.8 N of 276 N after 1.5 s; RoverBuilderTest's 1e-6 check), and
+/// the dynamic studies' tests have not been re-run with it (README rover_sim).
+/// Settle (default): the rover starts at the design pose with its wheels touching the
 /// undisturbed surface, so it first sinks in. The trapezoidal fixed-point
 /// corrector can diverge at 1 ms while the stiff, velocity-dependent soil
 /// forces build up (README, Known limits), so the first `settle_s` seconds
@@ -57,7 +60,7 @@ namespace rover::description {
 
 struct SimulationOptions {
   enum class Start { QuasiStatic, Settle };  ///< soft-soil start-up (file comment)
-  Start start = Start::QuasiStatic;
+  Start start = Start::Settle;
   double duration = 10.0;        ///< [s]
   mbd::IntegratorOptions integrator;  ///< step = the main step h [s]
   mbd::FormulationOptions formulation;
