@@ -67,21 +67,24 @@ TEST(RcpJointStops, TheBuilderAddsOneStopPerLimitedJoint) {
     EXPECT_EQ(e.stiffness(), d.joints[j].stop->stiffness);
   }
   EXPECT_EQ(stops, 3);  // the two side bogies and the rear bogie
-  EXPECT_EQ(d.joints[jointNamed(d, "bogie_joint_starboard")].stop->upper, 30.0 * kDeg);
+  EXPECT_EQ(d.joints[jointNamed(d, "bogie_joint_starboard")].stop->upper, 40.0 * kDeg);
 }
 
-// Table 4.4 case 2 (12 deg, soil table4_4_case2) at T = 0 from t = 0, the run
-// of bogie_torque_slopes' case2_T0 (5 s): without stops the front wheels
-// lifted and the side bogies turned away (front wheel 0.28 m up). With them
-// each side bogie sits on its upper stop (front up, +30 deg), the body pitch
+// Table 4.4 case 2 (12 deg, soil table4_4_case2) with a side-bogie torque of
+// -100 N m (the bound of bogie_torque_Nm, moving load from the front to the
+// middle wheels: more than the ~150 N a front wheel carries at rest times the
+// 0.5 m lever, so the front wheels lift whatever the calibration; at the
+// earlier calibration T = 0 already did, and without stops the side bogies
+// turned away, front wheel 0.28 m up). With the stops each side bogie sits
+// on its upper stop (front up, +40 deg), the body pitch
 // stays bounded, and in the last second the stop torque balances the
 // moment about the pivot axis of every other applied force on the
 // bogie's subtree (wheel-soil forces, gravity, motors are internal to it;
 // the joint's reaction has no moment about its own axis): at every step
 // their sum is the moment of the subtree's M vdot about the axis (not zero:
 // the rover is not steady, its slip oscillates), and the stop carries most.
-TEST(RcpJointStops, Case2AtZeroTorqueRestsOnTheStopsWithABoundedPitch) {
-  const RoverDescription d = rcp();
+TEST(RcpJointStops, Case2WithTheFrontWheelsLiftedRestsOnTheStopsWithABoundedPitch) {
+  const RoverDescription d = applyDesignParameters(rcp(), {{"bogie_torque_Nm", -100.0}});
   BuildOptions o;
   o.gravity = d.scenario.gravity;
   o.soil = terra::loadSoil(rover::test::source("data/soils/table4_4_case2.toml"));
@@ -143,7 +146,7 @@ TEST(RcpJointStops, Case2AtZeroTorqueRestsOnTheStopsWithABoundedPitch) {
   }
   const auto& sd = sim.multibodyData().forceData<mbd::RevoluteStop::Data>(stop);
   const double T = sum_T / n, other = sum_other / n, inertial = sum_inertial / n;
-  std::printf("case 2, T = 0: bogie angle %.3f deg, penetration %.4f deg (min over the last second %.4f), mean stop "
+  std::printf("case 2, T = -100 N m: bogie angle %.3f deg, penetration %.4f deg (min over the last second %.4f), mean stop "
               "torque %.2f N m, other applied moments %.2f N m, inertial %.2f N m, largest residual %.3g N m, max "
               "|pitch| %.2f deg\n",
               sd.angle / kDeg, sd.penetration / kDeg, min_pen / kDeg, T, other, inertial, max_residual,
@@ -172,27 +175,9 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
   for (auto& j : free.joints) j.stop.reset();
   for (auto& j : d.joints)
     if (j.stop && j.name != "bogie_joint_rear") j.stop->lower = -0.02 * kDeg, j.stop->upper = 0.02 * kDeg;
-  auto qs = [](const RoverDescription& desc) {
-    QuasiStaticScenario s = scenarioOf(desc, 0.0);
-    s.drive = QuasiStaticScenario::Drive::Rates;
-    s.wheel_rates.assign(desc.wheels.size(), 0.0);
-    s.body_velocity = 0.0;
-    s.wheel_options.speed_regularization = 0.02;
-    return solveQuasiStatic(desc, s);
-  };
-  const QuasiStaticResult r = qs(d), r_free = qs(free);
-  BuildOptions o;
-  o.gravity = d.scenario.gravity;
-  o.at_rest = true;
-  o.soil = terra::loadSoil(d.scenario.soil);
-  o.soil.c_z = 600.0;
-  o.wheel_options.speed_regularization = 0.02;
-  const RoverModel m = buildRoverModel(d, o);
-  SimulationOptions so;
-  so.duration = 4.0;
-  so.integrator.absolute_tolerance = 1e-12;
-  so.window_s = 0.25;
-  const SimulationResult dyn = simulateRover(d, m, so);
+  const QuasiStaticResult r = atRestQuasiStatic(d), r_free = atRestQuasiStatic(free);
+  const double duration = 4.0;
+  const SimulationResult dyn = settledAtRest(d, duration);
   // The settled state has brief load blips (about one per 2.5 s, as the
   // at-rest soil regularization creeps) that defeat the window criterion, so
   // each wheel's load is the median over the last 2 s of samples.
@@ -200,7 +185,7 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
   for (std::size_t k = 0; k < r.wheels.size(); ++k) {
     std::vector<double> v;
     for (const auto& x : dyn.history)
-      if (x.t >= so.duration - 2.0) v.push_back(x.wheels[k].normal);
+      if (x.t >= duration - 2.0) v.push_back(x.wheels[k].normal);
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
     median[k] = v[v.size() / 2];
   }

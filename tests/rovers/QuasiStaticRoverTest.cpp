@@ -83,25 +83,8 @@ TEST(QuasiStaticRover, RigidFourWheeledChassisIsNotStaticallyDeterminate) {
 // so this compares unequal numbers.
 TEST(QuasiStaticRover, AtRestOnSoftSoilCarriesTheWeightAsTheSettledDynamicModel) {
   const RoverDescription d = rcp();
-  QuasiStaticScenario s = scenarioOf(d, 0.0);
-  s.drive = QuasiStaticScenario::Drive::Rates;
-  s.wheel_rates.assign(d.wheels.size(), 0.0);
-  s.body_velocity = 0.0;
-  s.wheel_options.speed_regularization = 0.02;
-  const QuasiStaticResult r = solveQuasiStatic(d, s);
-
-  BuildOptions o;
-  o.gravity = d.scenario.gravity;
-  o.at_rest = true;
-  o.soil = terra::loadSoil(d.scenario.soil);
-  o.soil.c_z = 600.0;
-  o.wheel_options.speed_regularization = 0.02;
-  const RoverModel m = buildRoverModel(d, o);
-  SimulationOptions so;
-  so.duration = 2.0;
-  so.integrator.absolute_tolerance = 1e-12;
-  so.window_s = 0.25;
-  const SimulationResult dyn = simulateRover(d, m, so);
+  const QuasiStaticResult r = atRestQuasiStatic(d);
+  const SimulationResult dyn = settledAtRest(d, 2.0);
   ASSERT_TRUE(dyn.steady.reached);
   ASSERT_EQ(dyn.steady.wheels.size(), r.wheels.size());
   const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);

@@ -33,6 +33,40 @@ inline QuasiStaticScenario scenarioOf(const description::RoverDescription& d, do
   return s;
 }
 
+/// At rest on the description's soil as rover_sim --at-rest runs it (v_eps
+/// 0.02 m/s), quasi-statically: wheel rates and body velocity zero.
+inline QuasiStaticResult atRestQuasiStatic(const description::RoverDescription& d) {
+  QuasiStaticScenario s = scenarioOf(d, 0.0);
+  s.drive = QuasiStaticScenario::Drive::Rates;
+  s.wheel_rates.assign(d.wheels.size(), 0.0);
+  s.body_velocity = 0.0;
+  s.wheel_options.speed_regularization = 0.02;
+  return solveQuasiStatic(d, s);
+}
+
+/// The rover_sim --at-rest build options: Azimi damping 600 N s/m, v_eps
+/// 0.02 m/s.
+inline description::BuildOptions atRestBuildOptions(const description::RoverDescription& d) {
+  description::BuildOptions o;
+  o.gravity = d.scenario.gravity;
+  o.at_rest = true;
+  o.soil = terra::loadSoil(d.scenario.soil);
+  o.soil.c_z = 600.0;
+  o.wheel_options.speed_regularization = 0.02;
+  return o;
+}
+
+/// The dynamic model settled at rest for `duration` s (tight absolute
+/// tolerance, steady window 0.25 s).
+inline description::SimulationResult settledAtRest(const description::RoverDescription& d, double duration) {
+  const description::RoverModel m = description::buildRoverModel(d, atRestBuildOptions(d));
+  description::SimulationOptions so;
+  so.duration = duration;
+  so.integrator.absolute_tolerance = 1e-12;
+  so.window_s = 0.25;
+  return description::simulateRover(d, m, so);
+}
+
 /// Wheel k's partner across the x-y plane (same x, opposite z), or k.
 inline std::size_t partnerWheel(const description::RoverDescription& d, std::size_t k) {
   for (std::size_t j = 0; j < d.wheels.size(); ++j) {

@@ -524,9 +524,11 @@ const std::map<std::string, SmokeCase>& smokeCases() {
             EXPECT_LT(r.num(d, "max_violation_m"), 1e-6);
             EXPECT_EQ(r.num(d, "T_g_applied_Nm"), std::stod(tg));
           }
-          for (const CsvRow* x : r.ok())
-            if (r.text(*x, "model") == "quasi_static")
+          for (const CsvRow* x : r.ok()) {
+            if (r.text(*x, "model") == "quasi_static") {
               EXPECT_LT(r.num(*x, "statics_residual_N"), 0.01 * r.num(*x, "weight_side_N"));
+            }
+          }
           EXPECT_TRUE(fs::exists(dir / "thesis_comparison.csv"));
           EXPECT_TRUE(fs::exists(dir / "histories.csv"));
           EXPECT_TRUE(fs::exists(dir / "histories_dynamic.csv"));

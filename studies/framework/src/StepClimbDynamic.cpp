@@ -454,7 +454,15 @@ double dynamicRequiredTorque(const desc::RoverDescription& rover, double height,
   auto completes = [&](double T_lim) {
     law.T_lim = T_lim;
     ++n;
-    return dynamicStepClimb(rover, height, law, options).completed;
+    // A probe below the needed torque stalls on the wall or at the corner,
+    // where the constraint forces of a stalled wheel grow until the solver
+    // can break down (a lead matrix that is no longer positive definite): a
+    // climb that did not complete, not a failure of the search.
+    try {
+      return dynamicStepClimb(rover, height, law, options).completed;
+    } catch (const ComputationError&) {
+      return false;
+    }
   };
   double result = std::nan("");
   if (completes(hi)) {

@@ -200,7 +200,8 @@ DynamicClimbResult dynamicStepClimb(const description::RoverDescription& rover, 
 
 /// Smallest T_lim (within `tolerance`) in [lo, hi] with which the dynamic
 /// climb completes, by bisection (assumes completion is monotone in T_lim);
-/// NaN if even `hi` fails. `runs` counts the climbs.
+/// NaN if even `hi` fails. `runs` counts the climbs. A climb that stops with a
+/// ComputationError (a stalled wheel breaking the solver) did not complete.
 double dynamicRequiredTorque(const description::RoverDescription& rover, double height, MotorLaw law,
                              const DynamicClimbOptions& options, double lo, double hi,
                              double tolerance, int* runs = nullptr);
