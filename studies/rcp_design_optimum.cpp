@@ -756,8 +756,10 @@ void RcpDesignOptimum::report(study::Report& r) const {
       if (std::isfinite(best_dyn) && std::isfinite(td_dyn))
         rows.push_back(study::trendRow("the optimizer's design climbs at least the thesis design's slope (dynamic)",
                                        best_dyn >= td_dyn - dyn_tol,
-                                       "dynamic max slope of the optimum >= the thesis design's (within the bracket "
-                                       "width); thesis L1070: the optimized design climbs steeper than the default"));
+                                       "dynamic max slope of the optimum " + numberText(best_dyn) + " deg >= the thesis "
+                                       "design's " + numberText(td_dyn) + " deg within the bracket width " +
+                                           numberText(dyn_tol) + " deg; thesis L1070: the optimized design climbs "
+                                           "steeper than the default"));
       study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
     }
     slope_check["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
