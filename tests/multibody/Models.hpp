@@ -2,6 +2,7 @@
 // Mechanisms shared by the multibody tests. Each builder documents its
 // geometry so that the tests can state the analytic answer they check.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -32,6 +33,64 @@ inline std::string named(const char* prefix, int k) {
   std::string s = prefix;
   s += std::to_string(k);
   return s;
+}
+
+// A two-body force element's exact Jacobian (ForceElement::jacobian) against
+// central differences of its apply() at s0, over the 12 velocity coordinates
+// of a system of exactly those two bodies: the largest entry of the
+// difference quotients (`scale`) and the largest error (`worst`); `ok` is
+// false when the element gives no Jacobian.
+struct PairJacobianCheck {
+  bool ok = false;
+  double worst = 0.0, scale = 0.0;
+};
+inline PairJacobianCheck checkPairJacobian(const MultibodySystem& sys, MultibodyData& data, ForceIndex f,
+                                           const State& s0, double eps = 1e-6) {
+  const ForceElement& fe = sys.force(f);
+  auto forces = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    State s = s0;
+    s.q = q;
+    s.v = v;
+    sys.computeKinematics(s, data);
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(12);
+    ForceInput in;
+    in.t = s0.t;
+    in.bodies = sys.bodies();
+    in.kinematics = data.kinematics();
+    in.q = &s.q;
+    in.v = &s.v;
+    WrenchSink sink(out, data.kinematics());
+    fe.apply(in, data.forceData(f), sink);
+    return out;
+  };
+  sys.computeKinematics(s0, data);
+  const std::vector<BodyIndex> bodies = fe.bodies();
+  std::vector<Mat6> dx(4, Mat6::Zero()), dv(4, Mat6::Zero());
+  ForceJacobianSink sink(bodies, dx, dv);
+  ForceInput in;
+  in.t = s0.t;
+  in.bodies = sys.bodies();
+  in.kinematics = data.kinematics();
+  in.q = &s0.q;
+  in.v = &s0.v;
+  PairJacobianCheck c;
+  c.ok = fe.jacobian(in, data.forceData(f), sink);
+  if (!c.ok) return c;
+  for (int col = 0; col < 12; ++col) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+    d[col] = eps;
+    Eigen::VectorXd qp(14), qm(14);
+    sys.integrate(s0.q, d, qp);
+    sys.integrate(s0.q, -d, qm);
+    const Eigen::VectorXd fx = (forces(qp, s0.v) - forces(qm, s0.v)) / (2 * eps);
+    const Eigen::VectorXd fv = (forces(s0.q, s0.v + d) - forces(s0.q, s0.v - d)) / (2 * eps);
+    for (int row = 0; row < 12; ++row) {
+      const auto k = static_cast<std::size_t>((row / 6) * 2 + col / 6);
+      c.worst = std::max({c.worst, std::abs(dx[k](row % 6, col % 6) - fx[row]), std::abs(dv[k](row % 6, col % 6) - fv[row])});
+      c.scale = std::max({c.scale, std::abs(fx[row]), std::abs(fv[row])});
+    }
+  }
+  return c;
 }
 
 inline Mat3 rotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }

@@ -178,52 +178,10 @@ TEST(VelocityMotor, JacobianMatchesCentralDifferences) {
     const ForceIndex f = addVelocityMotor(sys, "motor", j, 0.8, limit, RateProfile::constant(2.0));
     sys.finalize();
     auto data = sys.makeMultibodyData();
-    const ForceElement& fe = sys.force(f);
     const State s0 = sys.initialState();
-    auto forces = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-      State s = s0;
-      s.q = q;
-      s.v = v;
-      sys.computeKinematics(s, *data);
-      Eigen::VectorXd out = Eigen::VectorXd::Zero(12);
-      ForceInput in;
-      in.t = 0.0;
-      in.bodies = sys.bodies();
-      in.kinematics = data->kinematics();
-      in.q = &s.q;
-      in.v = &s.v;
-      WrenchSink sink(out, data->kinematics());
-      fe.apply(in, data->forceData(f), sink);
-      return out;
-    };
-    // Analytic blocks at s0.
-    sys.computeKinematics(s0, *data);
-    const std::vector<BodyIndex> bodies = fe.bodies();
-    std::vector<Mat6> dx(4, Mat6::Zero()), dv(4, Mat6::Zero());
-    ForceJacobianSink sink(bodies, dx, dv);
-    ForceInput in;
-    in.bodies = sys.bodies();
-    in.kinematics = data->kinematics();
-    in.q = &s0.q;
-    in.v = &s0.v;
-    ASSERT_TRUE(fe.jacobian(in, data->forceData(f), sink));
-    const double eps = 1e-6;
-    double worst = 0.0, scale = 0.0;
-    for (int col = 0; col < 12; ++col) {
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
-      d[col] = eps;
-      Eigen::VectorXd qp(14), qm(14);
-      sys.integrate(s0.q, d, qp);
-      sys.integrate(s0.q, -d, qm);
-      const Eigen::VectorXd fx = (forces(qp, s0.v) - forces(qm, s0.v)) / (2 * eps);
-      const Eigen::VectorXd fv = (forces(s0.q, s0.v + d) - forces(s0.q, s0.v - d)) / (2 * eps);
-      for (int row = 0; row < 12; ++row) {
-        const int k = (row / 6) * 2 + col / 6;
-        worst = std::max({worst, std::abs(dx[static_cast<std::size_t>(k)](row % 6, col % 6) - fx[row]),
-                          std::abs(dv[static_cast<std::size_t>(k)](row % 6, col % 6) - fv[row])});
-        scale = std::max({scale, std::abs(fx[row]), std::abs(fv[row])});
-      }
-    }
+    const PairJacobianCheck c = checkPairJacobian(sys, *data, f, s0);
+    ASSERT_TRUE(c.ok);
+    const double worst = c.worst, scale = c.scale;
     EXPECT_GT(scale, 1e-2);
     EXPECT_LT(worst, 1e-8 * std::max(1.0, scale));
   }
