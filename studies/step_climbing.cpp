@@ -116,6 +116,22 @@ desc::RoverDescription withBogieTorque(const Settings& s, double T_g) {
 
 std::string heightLabel(double h) { return formatNumber(h) + " m"; }
 
+// The front and middle wheel torque figures of one step height (Figs.
+// 4.40-4.43 for the thesis's 0.1 m and 0.3 m steps), series added by the caller.
+std::pair<PlotSpec, PlotSpec> torquePlots(double h, const std::string& model, double T_lim) {
+  PlotSpec front, middle;
+  const bool low = std::abs(h - 0.1) < 1e-9, high = std::abs(h - 0.3) < 1e-9;
+  const std::string fig_f = low ? "Fig. 4.40: " : high ? "Fig. 4.42: " : "";
+  const std::string fig_m = low ? "Fig. 4.41: " : high ? "Fig. 4.43: " : "";
+  const std::string tail = " step (" + model + ", T_lim " + formatNumber(T_lim) + " N m)";
+  front.title = fig_f + "front wheel motor torque, " + heightLabel(h) + tail;
+  middle.title = fig_m + "middle wheel motor torque, " + heightLabel(h) + tail;
+  front.xlabel = middle.xlabel = "Time [s]";
+  front.ylabel = middle.ylabel = "Motor torque [N m]";
+  front.legend_position = middle.legend_position = "top right";
+  return {front, middle};
+}
+
 // One dynamic climb (and the bisection for the smallest completing T_lim).
 // Energies and the weight per side (half the rover's: both sides climb at
 // once), as the quasi-static model's.
@@ -319,17 +335,7 @@ void StepClimbing::report(study::Report& r) const {
                      "normal_front_N", "normal_middle_N", "normal_rear_N", "traction_front_N", "traction_middle_N",
                      "statics_residual_N"});
   for (const auto& [h, v] : rows) {
-    PlotSpec front, middle;
-    const bool low = std::abs(h - 0.1) < 1e-9, high = std::abs(h - 0.3) < 1e-9;
-    const std::string fig_f = low ? "Fig. 4.40: " : high ? "Fig. 4.42: " : "";
-    const std::string fig_m = low ? "Fig. 4.41: " : high ? "Fig. 4.43: " : "";
-    front.title = fig_f + "front wheel motor torque, " + heightLabel(h) + " step (quasi-static, T_lim " +
-                  formatNumber(s.law.T_lim) + " N m)";
-    middle.title = fig_m + "middle wheel motor torque, " + heightLabel(h) + " step (quasi-static, T_lim " +
-                   formatNumber(s.law.T_lim) + " N m)";
-    front.xlabel = middle.xlabel = "Time [s]";
-    front.ylabel = middle.ylabel = "Motor torque [N m]";
-    front.legend_position = middle.legend_position = "top right";
+    auto [front, middle] = torquePlots(h, "quasi-static", s.law.T_lim);
     for (const Row& row : v) {
       const Climb c = climb(s, h, row.T_g);
       PlotSeries sf{"T_g = " + formatNumber(row.T_g) + " N m", {}, {}, "lines"}, sm = sf;
@@ -381,17 +387,7 @@ void StepClimbing::report(study::Report& r) const {
                      "omega_front_rad_s", "omega_middle_rad_s", "front_phase", "middle_phase", "rear_phase",
                      "contact_force_front_N", "contact_force_middle_N"});
     for (const auto& [h, v] : dyn) {
-      PlotSpec front, middle;
-      const bool low = std::abs(h - 0.1) < 1e-9, high = std::abs(h - 0.3) < 1e-9;
-      const std::string fig_f = low ? "Fig. 4.40: " : high ? "Fig. 4.42: " : "";
-      const std::string fig_m = low ? "Fig. 4.41: " : high ? "Fig. 4.43: " : "";
-      front.title = fig_f + "front wheel motor torque, " + heightLabel(h) + " step (dynamic 3-D, T_lim " +
-                    formatNumber(s.law.T_lim) + " N m)";
-      middle.title = fig_m + "middle wheel motor torque, " + heightLabel(h) + " step (dynamic 3-D, T_lim " +
-                     formatNumber(s.law.T_lim) + " N m)";
-      front.xlabel = middle.xlabel = "Time [s]";
-      front.ylabel = middle.ylabel = "Motor torque [N m]";
-      front.legend_position = middle.legend_position = "top right";
+      auto [front, middle] = torquePlots(h, "dynamic 3-D", s.law.T_lim);
       for (const DynRow& row : v) {
         const ch4::DynamicClimbResult c = ch4::dynamicStepClimb(withBogieTorque(s, row.T_g), h, s.law, s.dyn);
         PlotSeries sf{"T_g = " + formatNumber(row.T_g) + " N m", {}, {}, "lines"}, sm = sf;
