@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
     app.add_option("--start", start_arg,
                    "soft soil: settle (default: the design pose, then --settle s at --settle-step) | quasi-static (the "
                    "quasi-static at-rest pose, no settling phase); README rover_sim, Soft-soil start-up");
-    app.add_option("--settle", so.settle_s, "soft soil, --settle-start: start-up phase at --settle-step [s]");
+    app.add_option("--settle", so.settle_s, "soft soil, --start settle: start-up phase at --settle-step [s]");
     app.add_option("--settle-step", so.settle_step, "step of the start-up phase [s]");
     app.add_option("--max-iterations", so.integrator.max_iterations, "corrector iteration cap");
     so.integrator.absolute_tolerance = 1e-12;

@@ -226,7 +226,7 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       // (the model has no body-ground contact).
       set("valid", st.mean.reached && st.wheels_loaded && count && std::abs(pitch / count) < kMaxPitchDeg ? 1.0 : 0.0);
       // Joint stops (rcp.toml's bogie limits): how many sit on a stop over
-      // the averaging span (mean penetration > 0) and the largest mean |stop
+      // the averaging span (mean penetration > 0) and the largest |mean stop
       // torque|. A valid stage with a bogie on its stop is a state of the
       // rover with that bogie rigid against the body, not the free bogie the
       // thesis's runs assume.

@@ -91,9 +91,15 @@ int RigidStepContacts::update(const mbd::State& s, mbd::MultibodyData& data, dou
       const double x = step_.travel.dot(c), y = step_.up.dot(c), r = wheels_[k].radius;
       const bool low = step_.height < r;
       WheelPhase back = phase_[k];
-      if (phase_[k] == WheelPhase::Wall && y < r) back = WheelPhase::Ground;
-      if (phase_[k] == WheelPhase::Corner && low && y < r) back = WheelPhase::Ground;
-      if (phase_[k] == WheelPhase::Corner && !low && x < step_.edge - r) back = WheelPhase::Wall;
+      // A small hysteresis on the heights, so that a wheel the wall cannot
+      // lift does not chatter between ground and wall every step.
+      const double hysteresis = 1e-6;
+      if (phase_[k] == WheelPhase::Wall && y < r - hysteresis) back = WheelPhase::Ground;
+      if (phase_[k] == WheelPhase::Corner && low && y < r - hysteresis) back = WheelPhase::Ground;
+      // Pinned, the centre stays r from the corner, so its x never falls below
+      // edge - r: a high-step wheel swinging back below the corner is told by
+      // its height (the rim would pass through the wall).
+      if (phase_[k] == WheelPhase::Corner && !low && y < step_.height - hysteresis) back = WheelPhase::Wall;
       if (phase_[k] == WheelPhase::Top && x < step_.edge) back = WheelPhase::Corner;
       if (back == phase_[k]) continue;
       data.release(active(k));
@@ -369,7 +375,7 @@ DynamicClimbResult dynamicStepClimb(const desc::RoverDescription& rover, double 
   double next_sample = 0.0;
   bool pin_seen = false;
   // Stop test: the driven wheels' mean rate at or below 0.05 rad/s (4 % of
-  // the 1.2 rad/s command) for 0.3 s on end (stalled, or rolling back).
+  // the default 1.2 rad/s command) for 0.3 s on end (stalled, or rolling back).
   double slow_since = -1.0;
   auto drivenRate = [&]() {
     double sum = 0.0;

@@ -18,7 +18,8 @@
 /// A at 10 deg: 39 at t = 0 and still 2.6 in the steady climb, where the
 /// fixed point converges in about one iteration: the diagonal-block bound
 /// ignores the constraints), so this start sets the opt-in
-/// IntegratorOptions::auto_return_steps (40): Newton through the start-up,
+/// IntegratorOptions::auto_return_steps (40, when the caller left it at 0;
+/// a caller's positive value is kept): Newton through the start-up,
 /// the fixed point once Newton has converged in one iteration for 40 steps
 /// in a row, Newton again (the step redone) if the fixed point fails. When
 /// the quasi-static solve fails (no equilibrium at rest, a terrain that is

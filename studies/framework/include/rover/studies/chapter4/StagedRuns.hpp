@@ -27,7 +27,7 @@
 /// joint stops such a "steady" state can be a bogie turning at a constant rate
 /// (README "Chapter 4 reproduced"); with the rcp.toml bogie stops the bogie
 /// rests on its stop instead (columns stops_engaged: joints whose mean
-/// penetration over the span is > 0, stop_torque_Nm: the largest mean |stop
+/// penetration over the span is > 0, stop_torque_Nm: the largest |mean stop
 /// torque|; history rows: at the sample). A stage is
 /// `valid` (a steady state of the rover driving on its six wheels) when it is
 /// steady, every wheel is loaded and the mean body pitch over the averaging
