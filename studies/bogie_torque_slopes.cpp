@@ -128,9 +128,7 @@ struct BogieTorqueSlopes : study::Study {
       scenarios->push_back(std::move(s));
     }
     for (auto& c : constants) scenarios->push_back(std::move(c));
-    plan.sweep = ch4::stagedSweep(*scenarios, p.number("history_interval"));
-    plan.outputs = ch4::stagedOutputs();
-    plan.evaluate = ch4::stagedEvaluator(scenarios);
+    ch4::setStagedPlan(plan, scenarios, p.number("history_interval"));
     return plan;
   }
 

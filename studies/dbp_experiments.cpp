@@ -117,9 +117,7 @@ struct DbpExperiments : study::Study {
       s.quasi_static = p.text("quasi_static") == "yes";
       scenarios->push_back(std::move(s));
     }
-    plan.sweep = ch4::stagedSweep(*scenarios, p.number("history_interval"));
-    plan.outputs = ch4::stagedOutputs();
-    plan.evaluate = ch4::stagedEvaluator(scenarios);
+    ch4::setStagedPlan(plan, scenarios, p.number("history_interval"));
     return plan;
   }
 

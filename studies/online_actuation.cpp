@@ -85,9 +85,7 @@ struct OnlineActuation : study::Study {
     s.run.body_velocity = p.number("body_velocity");
     s.quasi_static = p.text("quasi_static") == "yes";
     auto scenarios = std::make_shared<std::vector<ch4::StagedScenario>>(1, std::move(s));
-    plan.sweep = ch4::stagedSweep(*scenarios, p.number("history_interval"));
-    plan.outputs = ch4::stagedOutputs();
-    plan.evaluate = ch4::stagedEvaluator(scenarios);
+    ch4::setStagedPlan(plan, scenarios, p.number("history_interval"));
     return plan;
   }
 

@@ -336,4 +336,11 @@ double cellNumber(const CsvTable& t, const CsvRow& row, const std::string& colum
   return t.numberOrNaN(row, t.column(column));
 }
 
+void setStagedPlan(study::Plan& plan, std::shared_ptr<const std::vector<StagedScenario>> scenarios,
+                   double history_interval_s) {
+  plan.sweep = stagedSweep(*scenarios, history_interval_s);
+  plan.outputs = stagedOutputs();
+  plan.evaluate = stagedEvaluator(std::move(scenarios));
+}
+
 }  // namespace rover::study::chapter4

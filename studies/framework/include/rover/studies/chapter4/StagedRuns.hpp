@@ -59,6 +59,7 @@
 #include "rover/rovers/description/RoverDescription.hpp"
 #include "rover/rovers/description/RoverModel.hpp"
 #include "rover/rovers/description/RoverSimulation.hpp"
+#include "rover/studies/Study.hpp"
 #include "rover/studies/chapter4/RoverRuns.hpp"
 #include "rover/terramechanics/Soil.hpp"
 
@@ -121,6 +122,10 @@ opt::Sweep stagedSweep(const std::vector<StagedScenario>& scenarios, double hist
 
 /// The evaluator of stagedSweep's points.
 opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>> scenarios);
+
+/// A staged study's sweep, outputs and evaluator in `plan` (the three above).
+void setStagedPlan(study::Plan& plan, std::shared_ptr<const std::vector<StagedScenario>> scenarios,
+                   double history_interval_s);
 
 /// Mean of `values` over the wheels whose name contains `axle` ("front",
 /// "middle", "rear"); NaN if none.
