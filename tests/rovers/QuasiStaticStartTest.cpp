@@ -2,8 +2,9 @@
 // the run starts in the quasi-static at-rest pose (the wheels already sunk in
 // by what carries the weight, as solveQuasiStatic computes it: an independent
 // code path) with no settling phase, and reaches the same steady state as the
-// default design-pose start with its 0.2 s settling phase; a terrain that is
-// not a plane falls back to the settling phase and says so.
+// design-pose start with its 0.2 s settling phase; a terrain that is
+// not a plane falls back to the settling phase and says so; held at rest it
+// stays in the equilibrium the design-pose start settles to.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,4 +101,35 @@ TEST(QuasiStaticStart, ATerrainThatIsNotAPlaneFallsBackToTheSettlingPhase) {
   EXPECT_NE(r.notes[0].find("quasi-static start not available"), std::string::npos) << r.notes[0];
   EXPECT_NE(r.notes[0].find("not a plane"), std::string::npos) << r.notes[0];
   EXPECT_EQ(r.stats.steps, 2000 + 100);
+}
+
+// Held at rest (every wheel locked at zero rate) the quasi-static pose is the
+// model's own equilibrium: the run stays there (no corrector cap: it runs the
+// fixed point, RoverSimulation.cpp) and its means equal those the design-pose
+// start settles to, an independent path (measured: normal forces within
+// 1e-5 N of 145-414 N).
+TEST(QuasiStaticStart, AtRestStaysInTheSettledEquilibriumWithoutCorrectorCaps) {
+  const rover::description::RoverDescription d = rcp();
+  const RoverModel m = buildRoverModel(d, atRestBuildOptions(d));
+  SimulationOptions so;
+  so.start = SimulationOptions::Start::QuasiStatic;
+  so.duration = 2.0;
+  so.integrator.absolute_tolerance = 1e-12;
+  so.window_s = 0.25;
+  const SimulationResult qs = simulateRover(d, m, so);
+  const SimulationResult st = settledAtRest(d, 2.0);
+  EXPECT_EQ(qs.start, "quasi-static");
+  EXPECT_EQ(qs.stats.corrector_cap_hits, 0);
+  ASSERT_TRUE(qs.steady.reached);
+  ASSERT_TRUE(st.steady.reached);
+  EXPECT_EQ(qs.steady.from_s, 0.25);  // steady from the first window pair
+  for (std::size_t k = 0; k < d.wheels.size(); ++k) {
+    EXPECT_NEAR(qs.steady.wheels[k].normal, st.steady.wheels[k].normal, 1e-4 * st.steady.wheels[k].normal)
+        << d.wheels[k].name;
+    EXPECT_NEAR(qs.steady.wheels[k].sinkage, st.steady.wheels[k].sinkage, 1e-4 * st.steady.wheels[k].sinkage)
+        << d.wheels[k].name;
+    EXPECT_NEAR(qs.steady.wheels[k].normal, qs.steady.wheels[partnerWheel(d, k)].normal,
+                1e-9 * qs.steady.wheels[k].normal)
+        << d.wheels[k].name;
+  }
 }

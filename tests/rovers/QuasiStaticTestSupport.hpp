@@ -61,6 +61,9 @@ inline description::BuildOptions atRestBuildOptions(const description::RoverDesc
 inline description::SimulationResult settledAtRest(const description::RoverDescription& d, double duration) {
   const description::RoverModel m = description::buildRoverModel(d, atRestBuildOptions(d));
   description::SimulationOptions so;
+  // From the design pose: the independent reference (the quasi-static start
+  // would begin at the very pose it is compared with).
+  so.start = description::SimulationOptions::Start::Settle;
   so.duration = duration;
   so.integrator.absolute_tolerance = 1e-12;
   so.window_s = 0.25;

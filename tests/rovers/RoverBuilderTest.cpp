@@ -63,8 +63,11 @@ RoverDescription rcpLoadedToStarboard() {
 
 // Soft soil at rest (the rover_sim --at-rest defaults: Azimi damping
 // 600 N s/m, v_eps 0.02 m/s): mean normal forces over the last 0.25 s of a
-// 1.5 s settling run.
-std::vector<double> softNormalForces(const RoverDescription& d) {
+// 1.5 s run. Settle: from the design pose, with the options this check was
+// validated with; QuasiStatic (the default start): from the quasi-static
+// at-rest pose, at the engine's default integrator options.
+std::vector<double> softNormalForces(const RoverDescription& d,
+                                     SimulationOptions::Start start = SimulationOptions::Start::Settle) {
   BuildOptions o;
   o.gravity = d.scenario.gravity;
   o.at_rest = true;
@@ -73,14 +76,21 @@ std::vector<double> softNormalForces(const RoverDescription& d) {
   o.wheel_options.speed_regularization = 0.02;
   const RoverModel m = buildRoverModel(d, o);
   SimulationOptions so;
+  so.start = start;
   so.duration = 1.5;
   so.integrator.absolute_tolerance = 1e-12;
-  // The options this check was validated with (fixed point, inexact inner
-  // ALF solves). Under the engine's newer defaults (Auto corrector,
-  // inner_tolerance = 0) the MER-class hits the corrector cap at >10 % of the
-  // settling steps and settles 1.3 % off the static loads: README, Known limits.
-  so.integrator.corrector = mbd::Corrector::FixedPoint;
-  so.integrator.inner_tolerance = 0.1;
+  // The options the design-pose check was validated with (fixed point,
+  // inexact inner ALF solves). Under the engine's newer defaults (Auto
+  // corrector, inner_tolerance = 0) the MER-class hits the corrector cap at
+  // >10 % of the settling steps and settles 1.3 % off the static loads:
+  // README, Known limits. From the quasi-static pose the same inexact inner
+  // solves break the port-starboard symmetry (0.8 N of 276 N after 1.5 s: the
+  // pose is already at rest, so the inexact solves' errors are all that moves
+  // it); the default options keep it.
+  if (start == SimulationOptions::Start::Settle) {
+    so.integrator.corrector = mbd::Corrector::FixedPoint;
+    so.integrator.inner_tolerance = 0.1;
+  }
   so.window_s = 0.25;
   const SimulationResult r = simulateRover(d, m, so);
   // At rest a step barely moves the state, so the corrector's relative test
@@ -194,10 +204,13 @@ TEST(RoverBuilder, SoftSoilAtRestMatchesStaticLoadsWithinOnePercent) {
                                     {"main_com_y_m", 0.60},
                                     {"side_bogie_pivot_y_m", 0.46}});
     const WheelLoads ref = staticWheelLoads(d, d.scenario.gravity);
-    const std::vector<double> N = softNormalForces(d);
-    for (std::size_t k = 0; k < N.size(); ++k) {
-      EXPECT_NEAR(N[k], ref.normal_N[k], 0.01 * ref.normal_N[k]) << d.wheels[k].name;
-      EXPECT_NEAR(N[k], N[partner(d, k)], 1e-6 * N[k]) << d.wheels[k].name;
+    for (const auto start : {SimulationOptions::Start::Settle, SimulationOptions::Start::QuasiStatic}) {
+      SCOPED_TRACE(start == SimulationOptions::Start::Settle ? "settle start" : "quasi-static start");
+      const std::vector<double> N = softNormalForces(d, start);
+      for (std::size_t k = 0; k < N.size(); ++k) {
+        EXPECT_NEAR(N[k], ref.normal_N[k], 0.01 * ref.normal_N[k]) << d.wheels[k].name;
+        EXPECT_NEAR(N[k], N[partner(d, k)], 1e-6 * N[k]) << d.wheels[k].name;
+      }
     }
   }
 }

@@ -42,6 +42,7 @@ SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil,
   so.duration = o.duration_s;
   so.integrator.step = o.step_s;
   so.integrator.absolute_tolerance = 1e-12;  // as rover_sim: a rover at rest barely moves in a step
+  so.start = o.start;
   so.settle_s = o.settle_s;
   so.settle_step = o.settle_step_s;
   so.window_s = o.window_s;

@@ -24,10 +24,16 @@
 /// in a row, Newton again (the step redone) if the fixed point fails. When
 /// the quasi-static solve fails (no equilibrium at rest, a terrain that is
 /// not a plane, a description it cannot represent) the run falls back to
-/// Settle and says so in SimulationResult::notes. Not the default yet: the
-/// RCP at rest on soil A started from this pose drifts out of port-starboard
-/// symmetry (0.8 N of 276 N after 1.5 s; RoverBuilderTest's 1e-6 check), and
-/// the dynamic studies' tests have not been re-run with it (README rover_sim).
+/// Settle and says so in SimulationResult::notes. A model held at rest
+/// (BuildOptions::at_rest) runs the fixed-point corrector from this pose
+/// (RoverSimulation.cpp says why). Not the default: near the model's second,
+/// dug-in steady state the two starts can end in different states
+/// (payload_effect's staged 45 kg run: slip 0.987 from this pose, 0.224 from
+/// the design pose, 0.227 quasi-static; README rover_sim), and the Chapter 4
+/// studies were run with Settle. (The drift out of port-starboard symmetry
+/// once seen from this pose at rest, 0.8 N of 276 N, came from the inexact
+/// inner solves, inner_tolerance 0.1, of the test it was seen in; at the
+/// default options the pose stays symmetric to 1e-12 relative.)
 /// Settle (default): the rover starts at the design pose with its wheels touching the
 /// undisturbed surface, so it first sinks in. The trapezoidal fixed-point
 /// corrector can diverge at 1 ms while the stiff, velocity-dependent soil

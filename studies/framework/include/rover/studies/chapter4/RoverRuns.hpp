@@ -10,7 +10,8 @@
 ///
 /// Settings copied from rover_sim so a study point and a `rover_sim` run of
 /// the same description agree: 1 ms main step after a 0.2 s settling phase at
-/// 0.1 ms, corrector absolute tolerance 1e-12, Azimi damping 600 N s/m when
+/// 0.1 ms (or, opt-in, the quasi-static at-rest start), corrector absolute
+/// tolerance 1e-12, Azimi damping 600 N s/m when
 /// the soil file gives none, speed regularization 1 mm/s (0.02 m/s at rest),
 /// steady state by the 0.5 s window criterion of RoverSimulation.hpp.
 
@@ -30,7 +31,10 @@ namespace rover::study::chapter4 {
 struct RoverRunOptions {
   double duration_s = 4.0;    ///< simulated time of one run [s]
   double step_s = 1e-3;       ///< main step [s]
-  double settle_s = 0.2;      ///< settling phase [s]
+  /// Soft-soil start-up (RoverSimulation.hpp): the design pose with the
+  /// settling phase (default, as rover_sim) or the quasi-static at-rest pose.
+  description::SimulationOptions::Start start = description::SimulationOptions::Start::Settle;
+  double settle_s = 0.2;      ///< settling phase [s] (Start::Settle or its fallback)
   double settle_step_s = 1e-4;
   double window_s = 0.5;      ///< steady-state window [s]
   /// Prescribed main-body speed along the travel [m/s] (the winch of the
