@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rover/core/Error.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 
 namespace rover::study::chapter4 {
@@ -51,6 +52,10 @@ double slipOscillation(const SimulationResult& r) {
   return out;
 }
 
+bool isStall(double slip, double rim_speed, double v_eps) {
+  return slip < 1.0 && (1.0 - slip) * std::abs(rim_speed) < kStallSpeedFactor * v_eps;
+}
+
 Climb climbDynamic(const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
                    const RoverRunOptions& options, double oscillation_limit) {
   TerrainSpec t;
@@ -67,7 +72,9 @@ Climb climbDynamic(const RoverDescription& desc, const terra::Soil& soil, double
   c.slip = r.steady.rover_slip;
   c.nfd_sample_N = r.steady.nfd_sample;
   c.slip_oscillation = slipOscillation(r);
-  c.climbed = r.steady.reached && c.slip >= 0.0 && c.slip < 1.0 && c.slip_oscillation < oscillation_limit;
+  c.stalled = r.steady.reached && isStall(c.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+  c.climbed = r.steady.reached && c.slip >= 0.0 && c.slip < 1.0 && !c.stalled &&
+              c.slip_oscillation < oscillation_limit;
   c.slid_back = c.slip >= 1.0;
   std::vector<double> n;
   for (const auto& w : r.steady.wheels) n.push_back(w.normal);
@@ -80,13 +87,15 @@ Climb climbQuasiStatic(const RoverDescription& desc, const terra::Soil& soil, do
   s.slope_deg = slope_deg;
   s.soil = soil;
   s.gravity = desc.scenario.gravity;
-  s.wheel_options.speed_regularization = 1e-3;  // as the dynamic runs (RoverRuns.cpp)
+  s.wheel_options.speed_regularization = kDrivingSpeedRegularization;  // as the dynamic runs
   Climb c;
   try {
     const quasistatic::QuasiStaticResult r = quasistatic::solveQuasiStatic(desc, s);
     c.slip = r.rover_slip;
     c.nfd_sample_N = r.nfd_sample_N;
-    c.climbed = c.slip >= 0.0 && c.slip < 1.0;
+    // The quasi-static equations have the stall as a root too (docs/dig_in.md).
+    c.stalled = isStall(c.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+    c.climbed = c.slip >= 0.0 && c.slip < 1.0 && !c.stalled;
     std::vector<std::string> names;
     std::vector<double> n;
     for (const auto& w : r.wheels) {
@@ -167,7 +176,8 @@ ClimbCurveSettings climbCurveSettings(const Parameters& p) {
 
 std::vector<std::string> climbOutputColumns() {
   return {"nfd_N",  "slip",   "climbed",          "slid_back",  "front_N",  "middle_N",   "rear_N",
-          "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back"};
+          "slip_oscillation", "run_failed", "qs_nfd_N", "qs_slip", "qs_climbed", "qs_slid_back",
+          "stalled",  "qs_stalled"};
 }
 
 opt::Outputs climbOutputs(const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
@@ -192,7 +202,9 @@ opt::Outputs climbOutputs(const RoverDescription& desc, const terra::Soil& soil,
           {"qs_nfd_N", qs.nfd_sample_N},
           {"qs_slip", qs.slip},
           {"qs_climbed", qs.climbed ? 1.0 : 0.0},
-          {"qs_slid_back", qs.slid_back ? 1.0 : 0.0}};
+          {"qs_slid_back", qs.slid_back ? 1.0 : 0.0},
+          {"stalled", c.stalled ? 1.0 : 0.0},
+          {"qs_stalled", qs.stalled ? 1.0 : 0.0}};
 }
 
 bool ClimbCurve::add(const CsvTable& t, const CsvRow& row) {

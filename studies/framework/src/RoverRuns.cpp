@@ -36,7 +36,7 @@ SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil,
   bo.terrain = terrain;
   bo.at_rest = at_rest;
   bo.body_velocity = o.body_velocity;
-  bo.wheel_options.speed_regularization = at_rest ? 0.02 : 1e-3;  // rover_sim's values (README)
+  bo.wheel_options.speed_regularization = at_rest ? kAtRestSpeedRegularization : kDrivingSpeedRegularization;
   const RoverModel model = buildRoverModel(desc, bo);
   SimulationOptions so;
   so.duration = o.duration_s;

@@ -6,7 +6,9 @@
 #include <limits>
 
 #include "rover/core/Error.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
+#include "rover/studies/chapter4/ClimbCurves.hpp"
 
 namespace rover::study::chapter4 {
 
@@ -137,7 +139,7 @@ std::vector<std::string> stagedOutputs() {
           "slip",          "slip_front",    "slip_middle",  "slip_rear",       "front_N",         "middle_N",
           "rear_N",        "min_normal_N",  "front_sinkage_m", "pitch_deg",    "valid",           "drawbar_pull_N",  "wheel_dbp_sum_N",
           "qs_ok",         "qs_nfd_N",      "qs_slip",      "qs_front_N",      "qs_middle_N",     "qs_rear_N",
-          "qs_drawbar_pull_N", "stops_engaged", "stop_torque_Nm"};
+          "qs_drawbar_pull_N", "stops_engaged", "stop_torque_Nm", "stalled"};
 }
 
 opt::Sweep stagedSweep(const std::vector<StagedScenario>& scenarios, double history_interval_s) {
@@ -223,8 +225,15 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       set("pitch_deg", count ? pitch / count : kNaN);
       // A steady state of the rover driving on its six wheels: the window
       // criterion met, every wheel on the ground, the body not tipped over
-      // (the model has no body-ground contact).
-      set("valid", st.mean.reached && st.wheels_loaded && count && std::abs(pitch / count) < kMaxPitchDeg ? 1.0 : 0.0);
+      // (the model has no body-ground contact), and (free body) moving: a
+      // stall, wheels spinning while the rover stands, is no driving state
+      // (ClimbCurves.hpp isStall, docs/dig_in.md).
+      const bool stalled = !drawbar && st.mean.reached &&
+                           isStall(st.mean.rover_slip, description::meanRimSpeed(sc.desc), kDrivingSpeedRegularization);
+      set("stalled", stalled ? 1.0 : 0.0);
+      set("valid", st.mean.reached && st.wheels_loaded && !stalled && count && std::abs(pitch / count) < kMaxPitchDeg
+                       ? 1.0
+                       : 0.0);
       // Joint stops (rcp.toml's bogie limits): how many sit on a stop over
       // the averaging span (mean penetration > 0) and the largest |mean stop
       // torque|. A valid stage with a bogie on its stop is a state of the

@@ -52,9 +52,17 @@ AxleLoads axleMeans(const std::vector<std::string>& wheel_names, const std::vect
 struct Climb {
   double slip = std::numeric_limits<double>::quiet_NaN();          ///< steady rover slip [-]
   double nfd_sample_N = std::numeric_limits<double>::quiet_NaN();  ///< 1/(p-1) std (THESIS_CH4 A1) [N]
-  /// Steady climb: steady state reached, 0 <= slip < 1 and (dynamic) the
-  /// loaded wheels' slip swinging by less than the oscillation limit.
+  /// Steady climb: steady state reached, 0 <= slip < 1, not stalled and
+  /// (dynamic) the loaded wheels' slip swinging by less than the oscillation
+  /// limit.
   bool climbed = false;
+  /// A stall, not a climb: a steady state whose speed along the travel,
+  /// (1 - slip) x the mean rim speed, is below kStallSpeedFactor x v_eps of
+  /// the wheel-soil model. The model holds a rover whose wheels spin at
+  /// full rate on a slope it cannot climb at V ~ 0.8 v_eps (slip 0.9885 on
+  /// the RCP at v_eps = 1 mm/s), a state of the low-speed blend, not a climb
+  /// at 99 % slip (docs/dig_in.md).
+  bool stalled = false;
   /// Dynamic: the run stopped with a ComputationError (the state stopped
   /// being finite while the rover tumbled): a failed climb, slip and NFD NaN.
   bool run_failed = false;
@@ -63,6 +71,15 @@ struct Climb {
   /// Dynamic: slipOscillation() of the run; NaN for the quasi-static model.
   double slip_oscillation = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Stall threshold, in units of the speed regularization v_eps (Climb::stalled):
+/// the stalled state sits at 0.81-0.83 v_eps, the slowest climbs below the
+/// thesis's 90 % slip limit at over 5 v_eps (0.1 x the RCP's 70 mm/s rim
+/// speed).
+inline constexpr double kStallSpeedFactor = 2.0;
+/// Whether a steady state at `slip` is a stall (Climb::stalled) for a rover
+/// of mean rim speed `rim_speed` [m/s] under speed regularization `v_eps` [m/s].
+bool isStall(double slip, double rim_speed, double v_eps);
 
 /// Largest swing (max - min) of a loaded wheel's slip (steady mean normal
 /// force at least 5 % of the mean wheel load: an unloaded wheel's slip means

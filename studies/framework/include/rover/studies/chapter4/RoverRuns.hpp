@@ -28,6 +28,11 @@
 
 namespace rover::study::chapter4 {
 
+/// Speed regularization v_eps of the wheel-soil model in the driving runs
+/// (rover_sim's value) and at rest [m/s] (README "rover_sim").
+inline constexpr double kDrivingSpeedRegularization = 1e-3;
+inline constexpr double kAtRestSpeedRegularization = 0.02;
+
 struct RoverRunOptions {
   double duration_s = 4.0;    ///< simulated time of one run [s]
   double step_s = 1e-3;       ///< main step [s]
