@@ -67,16 +67,12 @@ struct Kernels {
                         Eigen::VectorXd& y) {
     const int bs = size(l);
     using Vec = Eigen::Matrix<double, BS, 1>;
-    // Slots outer, rows inner: each slot's block of x is loaded once (into
-    // registers for BS = 6) for all rows of the row block, not once per row.
-    // The sum over the slots keeps its order, so y is bit for bit the same.
-    using XBlock = std::conditional_t<BS == Eigen::Dynamic, Eigen::Map<const Vec>, Vec>;
     for (std::size_t c = 0; c < l.row_blocks.size(); ++c) {
       const auto& rb = l.row_blocks[c];
       double* yr = y.data() + rb.row;
       for (int r = 0; r < rb.rows; ++r) yr[r] = 0.0;
       for (int s = rb.first_slot; s < rb.first_slot + rb.num_slots; ++s) {
-        const XBlock xb(Eigen::Map<const Vec>(x.data() + l.slot_block[s] * bs, bs));
+        const Eigen::Map<const Vec> xb(x.data() + l.slot_block[s] * bs, bs);
         const double* a = t.A.data() + l.slot_offset[s];
         for (int r = 0; r < rb.rows; ++r) yr[r] += Eigen::Map<const Vec>(a + r * bs, bs).dot(xb);
       }
@@ -99,6 +95,64 @@ struct Kernels {
   }
 };
 
+// Bodies (6-wide blocks): the kernels of the ALF loop (Formulation.cpp),
+// which run several times per solve. Same arithmetic, in the same order, as
+// the generic kernels above (bit-for-bit equal results: the at-rest runs on
+// joint stops are chaotic enough that rounding changes move them), with less
+// memory traffic: each slot's block of x, or of y, stays in registers for
+// all rows of a row block, and y is written once (no zeroing pass).
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using CMap6 = Eigen::Map<const Vec6>;
+
+template <int NS>
+inline void dotRows6(const Terms& t, const BlockLayout& l, const BlockLayout::RowBlock& rb,
+                     const double* x, double* y) {
+  Vec6 xs[NS];
+  const double* a[NS];
+  for (int k = 0; k < NS; ++k) {
+    xs[k] = CMap6(x + 6 * l.slot_block[static_cast<std::size_t>(rb.first_slot + k)]);
+    a[k] = t.A.data() + l.slot_offset[static_cast<std::size_t>(rb.first_slot + k)];
+  }
+  for (int r = 0; r < rb.rows; ++r) {
+    // 0 + d_0 + d_1 ... as the generic kernel sums (0 + d_0 = d_0 but for the sign of a zero).
+    double acc = 0.0 + CMap6(a[0] + 6 * r).dot(xs[0]);
+    for (int k = 1; k < NS; ++k) acc += CMap6(a[k] + 6 * r).dot(xs[k]);
+    y[r] = acc;
+  }
+}
+
+void multiplyA6(const BlockLayout& l, const Terms& t, const double* x, double* y) {
+  for (const auto& rb : l.row_blocks) {
+    double* yr = y + rb.row;
+    switch (rb.num_slots) {
+      case 1: dotRows6<1>(t, l, rb, x, yr); break;
+      case 2: dotRows6<2>(t, l, rb, x, yr); break;
+      case 3: dotRows6<3>(t, l, rb, x, yr); break;
+      default:
+        for (int r = 0; r < rb.rows; ++r) yr[r] = 0.0;
+        for (int s = rb.first_slot; s < rb.first_slot + rb.num_slots; ++s) {
+          const Vec6 xs = CMap6(x + 6 * l.slot_block[static_cast<std::size_t>(s)]);
+          const double* a = t.A.data() + l.slot_offset[static_cast<std::size_t>(s)];
+          for (int r = 0; r < rb.rows; ++r) yr[r] += CMap6(a + 6 * r).dot(xs);
+        }
+    }
+  }
+}
+
+void addMultiplyAt6(const BlockLayout& l, const Terms& t, const double* lambda, double scale, double* y) {
+  for (const auto& rb : l.row_blocks) {
+    const double* lr = lambda + rb.row;
+    for (int s = rb.first_slot; s < rb.first_slot + rb.num_slots; ++s) {
+      const double* a = t.A.data() + l.slot_offset[static_cast<std::size_t>(s)];
+      double* ys = y + 6 * l.slot_block[static_cast<std::size_t>(s)];
+      Vec6 acc = CMap6(ys);
+      for (int r = 0; r < rb.rows; ++r) acc += (scale * lr[r]) * CMap6(a + 6 * r);
+      Eigen::Map<Vec6> out(ys);
+      out = acc;
+    }
+  }
+}
+
 }  // namespace
 
 void multiplyM(const BlockLayout& layout, const Terms& terms, const Eigen::VectorXd& x,
@@ -112,7 +166,7 @@ void multiplyM(const BlockLayout& layout, const Terms& terms, const Eigen::Vecto
 void multiplyA(const BlockLayout& layout, const Terms& terms, const Eigen::VectorXd& x,
                Eigen::VectorXd& y) {
   if (layout.block_size == 6)
-    Kernels<6>::multiplyA(layout, terms, x, y);
+    multiplyA6(layout, terms, x.data(), y.data());
   else
     Kernels<Eigen::Dynamic>::multiplyA(layout, terms, x, y);
 }
@@ -120,7 +174,7 @@ void multiplyA(const BlockLayout& layout, const Terms& terms, const Eigen::Vecto
 void addMultiplyAt(const BlockLayout& layout, const Terms& terms, const Eigen::VectorXd& lambda,
                    double scale, Eigen::VectorXd& y) {
   if (layout.block_size == 6)
-    Kernels<6>::addMultiplyAt(layout, terms, lambda, scale, y);
+    addMultiplyAt6(layout, terms, lambda.data(), scale, y.data());
   else
     Kernels<Eigen::Dynamic>::addMultiplyAt(layout, terms, lambda, scale, y);
 }
