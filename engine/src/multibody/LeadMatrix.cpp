@@ -173,10 +173,30 @@ void LeadMatrix::assembleImpl(const BlockLayout& layout, const Terms& terms,
       const double* aq = terms.A.data() + layout.slot_offset[en.q];
       Eigen::Map<Blk> T(values_.data() + en.target, bs, bs);
       // Block (p, q) of A^T alpha A as a sum of rank-one updates, one per equation.
-      for (int r = 0; r < rb.rows; ++r) {
-        const Eigen::Map<const Vec> a_p(ap + r * bs, bs);
-        const Eigen::Map<const Vec> a_q(aq + r * bs, bs);
-        T.noalias() += (w[r] * a_p) * a_q.transpose();
+      if constexpr (BS == 6) {
+        // The same updates, T(i, j) += (w_r a_p,i) a_q,j in the order of the
+        // equations (bit-for-bit the generic loop's), with three columns of T
+        // held in registers over all the equations instead of reloaded and
+        // stored per equation: two passes of three columns each.
+        for (int half = 0; half < 6; half += 3) {
+          Vec c0 = T.col(half), c1 = T.col(half + 1), c2 = T.col(half + 2);
+          for (int r = 0; r < rb.rows; ++r) {
+            const Vec wp = w[r] * Eigen::Map<const Vec>(ap + r * 6);
+            const double* q = aq + r * 6 + half;
+            c0 += wp * q[0];
+            c1 += wp * q[1];
+            c2 += wp * q[2];
+          }
+          T.col(half) = c0;
+          T.col(half + 1) = c1;
+          T.col(half + 2) = c2;
+        }
+      } else {
+        for (int r = 0; r < rb.rows; ++r) {
+          const Eigen::Map<const Vec> a_p(ap + r * bs, bs);
+          const Eigen::Map<const Vec> a_q(aq + r * bs, bs);
+          T.noalias() += (w[r] * a_p) * a_q.transpose();
+        }
       }
     }
   }
