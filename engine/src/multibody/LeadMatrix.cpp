@@ -353,6 +353,33 @@ void LeadMatrix::factorize() {
 
 template <int BS>
 void LeadMatrix::solveImpl(Eigen::VectorXd& x) const {
+  if constexpr (BS == 6) {
+    // The same products in the same order as the generic loops below
+    // (bit-for-bit equal x), with the pivot block's part of x held in
+    // registers while it updates (or is updated by) its column's
+    // off-diagonal blocks.
+    using Blk = Eigen::Matrix<double, 6, 6>;
+    using Vec = Eigen::Matrix<double, 6, 1>;
+    for (int j = 0; j < nb_; ++j) {
+      Eigen::Map<Vec> xm(x.data() + perm_[j] * 6);
+      const Vec xj = Eigen::Map<const Blk>(values_.data() + diagOffset(j)) * xm;
+      xm = xj;
+      for (int k = col_begin_[j]; k < col_begin_[j + 1]; ++k) {
+        Eigen::Map<Vec> xr(x.data() + perm_[off_row_[k]] * 6);
+        xr.noalias() -= Eigen::Map<const Blk>(values_.data() + offOffset(k)) * xj;
+      }
+    }
+    for (int j = nb_ - 1; j >= 0; --j) {
+      Eigen::Map<Vec> xm(x.data() + perm_[j] * 6);
+      Vec xj = xm;
+      for (int k = col_begin_[j]; k < col_begin_[j + 1]; ++k) {
+        const Eigen::Map<const Vec> xr(x.data() + perm_[off_row_[k]] * 6);
+        xj.noalias() -= Eigen::Map<const Blk>(values_.data() + offOffset(k)).transpose() * xr;
+      }
+      xm.noalias() = Eigen::Map<const Blk>(values_.data() + diagOffset(j)).transpose() * xj;
+    }
+    return;
+  }
   const int bs = BS > 0 ? BS : bs_;
   using Blk = Eigen::Matrix<double, BS, BS>;
   using Vec = Eigen::Matrix<double, BS, 1>;
