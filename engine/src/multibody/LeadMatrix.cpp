@@ -173,10 +173,30 @@ void LeadMatrix::assembleImpl(const BlockLayout& layout, const Terms& terms,
       const double* aq = terms.A.data() + layout.slot_offset[en.q];
       Eigen::Map<Blk> T(values_.data() + en.target, bs, bs);
       // Block (p, q) of A^T alpha A as a sum of rank-one updates, one per equation.
-      for (int r = 0; r < rb.rows; ++r) {
-        const Eigen::Map<const Vec> a_p(ap + r * bs, bs);
-        const Eigen::Map<const Vec> a_q(aq + r * bs, bs);
-        T.noalias() += (w[r] * a_p) * a_q.transpose();
+      if constexpr (BS == 6) {
+        // The same updates, T(i, j) += (w_r a_p,i) a_q,j in the order of the
+        // equations (bit-for-bit the generic loop's), with three columns of T
+        // held in registers over all the equations instead of reloaded and
+        // stored per equation: two passes of three columns each.
+        for (int half = 0; half < 6; half += 3) {
+          Vec c0 = T.col(half), c1 = T.col(half + 1), c2 = T.col(half + 2);
+          for (int r = 0; r < rb.rows; ++r) {
+            const Vec wp = w[r] * Eigen::Map<const Vec>(ap + r * 6);
+            const double* q = aq + r * 6 + half;
+            c0 += wp * q[0];
+            c1 += wp * q[1];
+            c2 += wp * q[2];
+          }
+          T.col(half) = c0;
+          T.col(half + 1) = c1;
+          T.col(half + 2) = c2;
+        }
+      } else {
+        for (int r = 0; r < rb.rows; ++r) {
+          const Eigen::Map<const Vec> a_p(ap + r * bs, bs);
+          const Eigen::Map<const Vec> a_q(aq + r * bs, bs);
+          T.noalias() += (w[r] * a_p) * a_q.transpose();
+        }
       }
     }
   }
@@ -333,6 +353,33 @@ void LeadMatrix::factorize() {
 
 template <int BS>
 void LeadMatrix::solveImpl(Eigen::VectorXd& x) const {
+  if constexpr (BS == 6) {
+    // The same products in the same order as the generic loops below
+    // (bit-for-bit equal x), with the pivot block's part of x held in
+    // registers while it updates (or is updated by) its column's
+    // off-diagonal blocks.
+    using Blk = Eigen::Matrix<double, 6, 6>;
+    using Vec = Eigen::Matrix<double, 6, 1>;
+    for (int j = 0; j < nb_; ++j) {
+      Eigen::Map<Vec> xm(x.data() + perm_[j] * 6);
+      const Vec xj = Eigen::Map<const Blk>(values_.data() + diagOffset(j)) * xm;
+      xm = xj;
+      for (int k = col_begin_[j]; k < col_begin_[j + 1]; ++k) {
+        Eigen::Map<Vec> xr(x.data() + perm_[off_row_[k]] * 6);
+        xr.noalias() -= Eigen::Map<const Blk>(values_.data() + offOffset(k)) * xj;
+      }
+    }
+    for (int j = nb_ - 1; j >= 0; --j) {
+      Eigen::Map<Vec> xm(x.data() + perm_[j] * 6);
+      Vec xj = xm;
+      for (int k = col_begin_[j]; k < col_begin_[j + 1]; ++k) {
+        const Eigen::Map<const Vec> xr(x.data() + perm_[off_row_[k]] * 6);
+        xj.noalias() -= Eigen::Map<const Blk>(values_.data() + offOffset(k)).transpose() * xr;
+      }
+      xm.noalias() = Eigen::Map<const Blk>(values_.data() + diagOffset(j)).transpose() * xj;
+    }
+    return;
+  }
   const int bs = BS > 0 ? BS : bs_;
   using Blk = Eigen::Matrix<double, BS, BS>;
   using Vec = Eigen::Matrix<double, BS, 1>;
