@@ -121,7 +121,7 @@ if(TARGET rovers_tests)
   add_dependencies(rovers_tests rover_describe rover_sim)
 endif()
 if(TARGET badinput_tests)
-  add_dependencies(badinput_tests single_wheel optimize_loads identify_soil make_synthetic_experiments rover_describe realize_loads sample_soils)
+  add_dependencies(badinput_tests single_wheel optimize_loads identify_soil make_synthetic_experiments rover_describe rover_sim realize_loads sample_soils)
   # Every study executable, the index and studies_mpi (set by studies/).
   get_property(study_targets GLOBAL PROPERTY ROVER_STUDY_TARGETS)
   if(study_targets)

@@ -280,6 +280,7 @@ int main(int argc, char** argv) {
     app.add_option("--window", so.window_s, "steady-state window [s]");
     app.add_option("--sample", so.sample_interval, "history sampling interval [s]");
     if (auto status = parseCommandLine(app, argc, argv)) return *status;
+    for (const char* f : {"--damping", "--body-velocity", "--speed-regularization", "--corrector-tolerance"}) if (app.count(f)) checkRange(f, app.get_option(f)->as<double>(), -HUGE_VAL, HUGE_VAL);  // a given nan is not "not given"
 
     RoverDescription d = readRoverDescription(file);
     if (list) {

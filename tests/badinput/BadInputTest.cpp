@@ -117,6 +117,9 @@ const std::vector<std::string> kIdentify{"--csv", "{data}/experiments/synthetic_
                                          "--quiet"};
 const std::vector<std::string> kSynthetic{"--soil", "{data}/soils/B.toml", "--out", "{dir}/e.csv"};
 const std::vector<std::string> kDescribe{"tiny.toml"};
+// A 10 ms run without the start-up phase: every option is checked before it.
+const std::vector<std::string> kSim{"--rover", "{data}/rovers/rcp.toml", "--soil", "A", "--duration", "0.01",
+                                    "--settle", "0", "--out", "{dir}/out"};
 
 /// One study's parameters used by its cases.
 struct StudyParams {
@@ -396,6 +399,57 @@ std::vector<Case> allCases() {
           {"stop_on_free_joint",
            {{"type = \"free\"\n", "type = \"free\"\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = 1e4\n"}},
            "revolute"},
+          {"stop_negative_stiffness",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = -1e4\n"}},
+           "stop_stiffness"},
+          {"stop_nan_stiffness",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = nan\n"}},
+           "stop_stiffness"},
+          {"stop_equal_limits",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [0.0, 0.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_inf_limit",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-inf, 10.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_limit_180",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-180.0, 10.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_limit_beyond_turn",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 400.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_one_limit",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [10.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_three_limits",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 0.0, 10.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_limits_text",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = \"wide\"\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_limits_scalar",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = 10.0\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_without_stiffness",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\n"}},
+           "stop_stiffness"},
+          {"stop_stiffness_without_limits",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nstop_stiffness = 1e4\n"}},
+           "limits_deg"},
+          {"stop_damping_only",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nstop_damping = 5.0\n"}},
+           "limits_deg"},
+          {"stop_nan_damping",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = 1e4\nstop_damping = nan\n"}},
+           "stop_damping"},
+          {"stop_inf_damping",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = 1e4\nstop_damping = inf\n"}},
+           "stop_damping"},
+          {"stop_on_prismatic_joint",
+           {{"type = \"revolute\"\nparent = \"chassis\"\nchild = \"rear_bogie\"", "type = \"prismatic\"\nparent = \"chassis\"\nchild = \"rear_bogie\""}, {"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimits_deg = [-10.0, 10.0]\nstop_stiffness = 1e4\n"}},
+           "revolute"},
+          {"stop_misspelt_field",
+           {{"axis = [1.0, 0.0, 0.0]\n", "axis = [1.0, 0.0, 0.0]\nlimit_deg = [-10.0, 10.0]\nstop_stiffness = 1e4\n"}},
+           "limit_deg"},
       };
   for (const auto& [label, edits, expect] : rover_faults)
     add("rover_describe", label, kDescribe, expect, {file("tiny.toml", tiny, edits)});
@@ -442,6 +496,232 @@ std::vector<Case> allCases() {
   add("studies_mpi", "unknown_study", {"no_such_study", "--out", "{dir}/out"}, "no_such_study");
   add("studies_mpi", "threads_100000", {"fd_vs_fn", "--out", "{dir}/out", "--threads", "100000"}, "--threads");
   add("studies_mpi", "set_nan", {"fd_vs_fn", "--out", "{dir}/out", "--set", "wheel_radius=nan"}, "wheel_radius");
+
+  // ---- options added in sessions 4 and 5 ---------------------------------------
+  // rover_sim (the start-up phase, the integrator and terrain options, the
+  // description's joint stops through the simulator's reader).
+  {
+    for (const auto& [flag, values] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"--start", {"bogus", "", "quasi_static", "Settle"}},
+             {"--settle", {"-1", "nan", "inf", "1e308", "-0.5", "abc"}},
+             {"--settle-step", {"-0.001", "nan", "inf", "0", "1e308", "1", "1e-300"}},
+             {"--step", {"0", "nan", "-0.001", "1"}},
+             {"--duration", {"nan", "0", "1e308"}},
+             {"--window", {"nan", "0"}},
+             {"--sample", {"0", "inf"}},
+             {"--max-iterations", {"0", "100000", "1.5"}},
+             {"--corrector-tolerance", {"nan", "inf"}},
+             {"--damping", {"-1", "nan", "1e308"}},
+             {"--body-velocity", {"inf", "6", "nan"}},
+             {"--speed-regularization", {"0", "nan", "2"}},
+             {"--terrain", {"bogus", "slope:nan", "slope:90", "step:2", "step:", "heightfield:none.csv"}},
+             {"--ground", {"mud"}},
+         }) {
+      std::string name = flag.substr(2);
+      std::replace(name.begin(), name.end(), '-', '_');
+      for (const auto& v : values) add("rover_sim", name + "_" + label(v), with(kSim, flag, v), flag);
+    }
+    add("rover_sim", "soil_missing", with(kSim, "--soil", "no_such_soil"), "no_such_soil");
+    add("rover_sim", "soil_is_directory", with(kSim, "--soil", "{dir}/sdir"), "sdir", {directory("sdir")});
+    add("rover_sim", "soil_nan", with(kSim, "--soil", "{dir}/soil.toml"), "k_phi",
+        {soil("soil.toml", {{"k_phi = 820000.0", "k_phi = nan"}})});
+    add("rover_sim", "rover_missing", with(kSim, "--rover", "{dir}/none.toml"), "none.toml");
+    add("rover_sim", "set_unknown", plus(kSim, {"--set", "no_such_parameter=1"}), "no_such_parameter");
+    add("rover_sim", "set_nan", plus(kSim, {"--set", "payload_x_m=nan"}), "payload_x_m");
+    add("rover_sim", "set_out_of_range", plus(kSim, {"--set", "side_bogie_pivot_y_m=0.9"}), "side_bogie_pivot_y_m");
+    add("rover_sim", "configuration_unknown", plus(kSim, {"--configuration", "sport"}), "sport");
+    add("rover_sim", "quasi_static_on_a_step", plus(with(kSim, "--terrain", "step:0.1"), {"--quasi-static"}),
+        "--quasi-static");
+    add("rover_sim", "no_out", without(kSim, "--out"), "--out");
+    add("rover_sim", "out_under_a_file", with(kSim, "--out", "{dir}/afile/out"), "--out", {file("afile", "x")});
+    add("rover_sim", "out_name_too_long", with(kSim, "--out", "{dir}/" + long_name), "--out");
+    add("rover_sim", "out_history_is_directory", kSim, "history.csv", {directory("out/history.csv")});
+    add("rover_sim", "unknown_flag", plus(kSim, {"--settle-start"}), "--settle-start");
+    const std::string rcp = data("rovers/rcp.toml");
+    const std::string stop = "stop_stiffness = 30000.0";
+    add("rover_sim", "rover_stop_negative_stiffness", with(kSim, "--rover", "{dir}/rcp.toml"), "stop_stiffness",
+        {file("rcp.toml", rcp, {{stop, "stop_stiffness = -30000.0"}})});
+    add("rover_sim", "rover_stop_reversed", with(kSim, "--rover", "{dir}/rcp.toml"), "limits_deg",
+        {file("rcp.toml", rcp, {{"limits_deg = [-40.0, 40.0]", "limits_deg = [40.0, -40.0]"}})});
+  }
+
+  // step_climbing: the model list, the bogie torque (T_g) and height lists and
+  // the dynamic climb's options.
+  {
+    const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
+    for (const std::string v :
+         {"models=bogus", "models=quasi_static,bogus", "models=", "models=quasi_static,,dynamic", "models=Dynamic",
+          "bogie_torques=", "bogie_torques=0,nan", "bogie_torques=0,101", "bogie_torques=-1e9", "bogie_torques=0;5",
+          "step_heights=0.1,nan", "step_heights=2", "step_heights=0", "step_heights=-0.1", "dynamic_step=0",
+          "dynamic_step=nan", "dynamic_step=1", "dynamic_max_time=1", "dynamic_max_time=inf", "dynamic_max_time=1e9",
+          "dynamic_required=3", "dynamic_required=-1", "dynamic_required=1.5", "dynamic_required=nan",
+          "required_tolerance=0", "required_tolerance=nan", "required_tolerance=-1", "torque_limit=0",
+          "gain=-100", "omega_ref=inf", "approach=-0.05", "beyond=nan", "resolution=0"}) {
+      const std::string key = v.substr(0, v.find('='));
+      add("step_climbing", "set_" + label(v), plus(base, {"--set", v}), key);
+    }
+    add("step_climbing", "rover_without_bogie_torque", plus(base, {"--set", "rover={dir}/tiny.toml"}),
+        "bogie_torque_Nm", {file("tiny.toml", rover::test::kTinyRover)});
+  }
+
+  // calibrate_rcp: validity (min_load_fraction, max_pitch_deg, penalty), the
+  // free parameters with their start inside the file's bounds (the side-bogie
+  // pivot height 0.30-0.60 m), the optimizer and the slope search.
+  {
+    const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
+    for (const std::string v :
+         {"min_load_fraction=nan", "min_load_fraction=-0.1", "min_load_fraction=inf", "min_load_fraction=2",
+          "penalty=-1", "penalty=nan", "penalty=inf", "penalty=1e308", "max_pitch_deg=0", "max_pitch_deg=nan",
+          "max_pitch_deg=91", "weights=1,1,1,-1", "weights=1,1,nan,1", "algorithm=bfgs", "grid=medium",
+          "max_evaluations=0", "max_evaluations=1.5", "x_tolerance=0", "f_tolerance=-1", "initial_step=0",
+          "rest_duration=0.1", "slope_parallel=0", "slope_tolerance=0", "slip_limit=1", "slope12_deg=nan",
+          "start=0,0.2,0.6,nan"}) {
+      const std::string key = v.substr(0, v.find('='));
+      add("calibrate_rcp", "set_" + label(v), plus(base, {"--set", v}), key);
+    }
+    add("calibrate_rcp", "free_unknown", plus(base, {"--set", "free=no_such_parameter", "--set", "start=0"}),
+        "no_such_parameter");
+    add("calibrate_rcp", "start_count", plus(base, {"--set", "free=main_com_x_m"}), "start");
+    add("calibrate_rcp", "weights_count", plus(base, {"--set", "weights=1,1,1"}), "weights");
+    add("calibrate_rcp", "pivot_height_above_bounds", plus(base, {"--set", "start=0,0.2,0.6,0.9"}),
+        "side_bogie_pivot_y_m");
+    add("calibrate_rcp", "pivot_height_below_bounds", plus(base, {"--set", "start=0,0.2,0.6,0.1"}),
+        "side_bogie_pivot_y_m");
+    add("calibrate_rcp", "pivot_x_outside_bounds",
+        plus(base, {"--set", "free=side_bogie_pivot_x_m", "--set", "start=0.6"}), "side_bogie_pivot_x_m");
+    add("calibrate_rcp", "slope_bracket_reversed", plus(base, {"--set", "slope_lo=20", "--set", "slope_hi=10"}),
+        "slope_lo");
+    add("calibrate_rcp", "soil_slope12_missing", plus(base, {"--set", "soil_slope12=no_such_file"}), "no_such_file");
+  }
+
+  // The other studies' parameters of sessions 4 and 5.
+  {
+    const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
+    const std::vector<std::pair<std::string, std::string>> sets{
+        {"rcp_design_optimum", "dynamic_local_evals=-1"},
+        {"rcp_design_optimum", "dynamic_starts=0"},
+        {"rcp_design_optimum", "dynamic_slope_tolerance_deg=0"},
+        {"rcp_design_optimum", "verify_max_slope=2"},
+        {"multipass_rover", "oscillation_limit=nan"},
+        {"rcp_design_optimum", "objective=bogus"},
+        {"rcp_design_optimum", "variables=no_such_parameter"},
+        {"rcp_design_optimum", "variables=payload_x_m:1:-1"},
+        {"rcp_design_optimum", "variables=payload_x_m,payload_x_m"},
+        {"uncertain_design", "question=bogus"},
+        {"uncertain_design", "alternative=payload_x_m"},
+        {"uncertain_design", "alternative=no_such_parameter=1"},
+        {"uncertain_design", "alternative=payload_x_m=nan"},
+        {"uncertain_design", "samples=1"},
+        {"uncertain_design", "covariance_scale=nan"},
+        {"uncertain_design", "variables=no_such_parameter"},
+        {"uncertain_design", "fit=no_such_file"},
+        {"payload_effect", "model=bogus"},
+        {"payload_effect", "payload_masses=22.5,50"},
+        {"payload_effect", "oscillation_limit=nan"},
+        {"payload_effect", "low_slip=1"},
+        {"kphi_effect", "model=bogus"},
+        {"kphi_effect", "slope_angles=10,9.3"},
+        {"kphi_effect", "slope1_limit=nan"},
+        {"multipass_rover", "dynamic=2"},
+        {"multipass_rover", "bogie_torques=0,1e9"},
+        {"rcp_alpha_sweep", "design=no_such_parameter=1"},
+        {"rcp_alpha_sweep", "torque_speed_m_s=0"},
+        {"rcp_alpha_sweep", "dynamic_points=-1"},
+        {"rcp_alpha_sweep", "values=nan"},
+        {"rcp_radius_sweep", "values=0.175,inf"},
+        {"rcp_com_sweep", "dynamic_duration_s=0.5"},
+        {"multipass_realized", "target_source=bogus"},
+        {"multipass_realized", "slips=0.5"},
+        {"multipass_realized", "variables=no_such_parameter"},
+        {"multipass_realized", "starts=0"},
+        {"multipass_realized", "dynamic_duration=-1"},
+        {"dbp_experiments", "experiments=5"},
+        {"dbp_experiments", "experiments=1,1"},
+        {"dbp_experiments", "exp4_torques=16"},
+        {"dbp_experiments", "quasi_static=maybe"},
+        {"online_actuation", "stage_starts=1,4,8"},
+        {"online_actuation", "stage_starts=0,8,4"},
+        {"online_actuation", "configuration=Sport_Config"},
+        {"bogie_torque_slopes", "cases=4"},
+        {"bogie_torque_slopes", "cases=1,1"},
+        {"bogie_torque_slopes", "torques=0,20"},
+        {"actuator_design", "placement=bogus"},
+        {"actuator_design", "angle_min=70"},
+        {"actuator_design", "actuator=no_such_actuator"},
+        {"max_slope_vs_nfd", "slope_lo=20"},
+        {"max_slope_vs_nfd", "rest_duration=0.1"},
+    };
+    for (const auto& [study, v] : sets) {
+      // The message names the parameter, or the unknown name it was given.
+      const std::string key = v.find("no_such") != std::string::npos ? "no_such" : v.substr(0, v.find('='));
+      add(study, "set_" + label(v), plus(base, {"--set", v}), key);
+    }
+  }
+
+  // realize_loads and sample_soils options.
+  {
+    const std::vector<std::string> kRealize{"--rover", "{data}/rovers/rcp.toml", "--soil", "{data}/soils/A.toml",
+                                            "--slip", "0.6", "--target", "152.7,270.3,289.4", "--dynamic-duration", "0"};
+    add("realize_loads", "starts_0", plus(kRealize, {"--starts", "0"}), "--starts");
+    add("realize_loads", "starts_1000", plus(kRealize, {"--starts", "1000"}), "--starts");
+    add("realize_loads", "tolerance_nan", plus(kRealize, {"--tolerance", "nan"}), "--tolerance");
+    add("realize_loads", "tolerance_0", plus(kRealize, {"--tolerance", "0"}), "--tolerance");
+    add("realize_loads", "dynamic_duration_m1", with(kRealize, "--dynamic-duration", "-1"), "--dynamic-duration");
+    add("realize_loads", "dynamic_duration_inf", with(kRealize, "--dynamic-duration", "inf"), "--dynamic-duration");
+    add("realize_loads", "seed_abc", plus(kRealize, {"--seed", "abc"}), "--seed");
+    add("realize_loads", "soil_missing", with(kRealize, "--soil", "{dir}/none.toml"), "none.toml");
+    add("realize_loads", "variables_duplicate", plus(kRealize, {"--variables", "payload_x_m,payload_x_m"}),
+        "payload_x_m");
+    add("realize_loads", "target_and_target_file", plus(kRealize, {"--target-file", "{dir}/loads.csv"}),
+        "--target", {file("loads.csv", "wheel,normal_load_N\nfront,100\n")});
+    const std::vector<std::string> kRealizeFile = plus(without(kRealize, "--target"), {"--target-file", "{dir}/loads.csv"});
+    add("realize_loads", "target_file_missing", kRealizeFile, "loads.csv");
+    add("realize_loads", "target_file_no_column", kRealizeFile, "normal_load_N",
+        {file("loads.csv", "wheel,load\nfront,100\n")});
+    add("realize_loads", "target_file_no_rows", kRealizeFile, "loads.csv", {file("loads.csv", "wheel,normal_load_N\n")});
+    add("realize_loads", "target_file_nan", kRealizeFile, "normal_load_N",
+        {file("loads.csv", "wheel,normal_load_N\nfront,nan\nmiddle,270\nrear,289\n")});
+    add("realize_loads", "target_file_negative", kRealizeFile, "--target-file",
+        {file("loads.csv", "wheel,normal_load_N\nfront,-5\nmiddle,270\nrear,289\n")});
+    add("realize_loads", "no_target", without(kRealize, "--target"), "--target");
+    const std::vector<std::string> kSample{"--fit", "{dir}/fit", "--out", "{dir}/out"};
+    add("sample_soils", "samples_huge", plus(kSample, {"--samples", "10000000"}), "--samples");
+    add("sample_soils", "covariance_scale_0", plus(kSample, {"--covariance-scale", "0"}), "--covariance-scale");
+    add("sample_soils", "seed_abc", plus(kSample, {"--seed", "abc"}), "--seed");
+  }
+
+  // The new parameters through --config (TOML types), --merge / --shard of the
+  // two studies, and chapter4_table.
+  {
+    const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
+    const std::vector<std::string> cfg = plus(base, {"--config", "{dir}/c.toml"});
+    for (const auto& [study, lbl, text, expect] : std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+             {"step_climbing", "models_bogus", "models = [\"bogus\"]\n", "models"},
+             {"step_climbing", "models_number", "models = 1\n", "models"},
+             {"step_climbing", "bogie_torques_empty", "bogie_torques = []\n", "bogie_torques"},
+             {"step_climbing", "bogie_torques_nan", "bogie_torques = [0.0, nan]\n", "bogie_torques"},
+             {"step_climbing", "dynamic_required_float", "dynamic_required = 1.5\n", "dynamic_required"},
+             {"step_climbing", "dynamic_step_text", "dynamic_step = \"fast\"\n", "dynamic_step"},
+             {"calibrate_rcp", "penalty_minus_inf", "penalty = -inf\n", "penalty"},
+             {"calibrate_rcp", "min_load_fraction_nan", "min_load_fraction = nan\n", "min_load_fraction"},
+             {"calibrate_rcp", "free_number", "free = [1, 2]\n", "free"},
+             {"calibrate_rcp", "start_texts", "start = [\"a\", \"b\"]\n", "start"},
+         })
+      add(study, "config_" + lbl, cfg, expect, {file("c.toml", text)});
+    for (const std::string study : {"step_climbing", "calibrate_rcp"}) {
+      add(study, "merge_nothing", {"--merge", "--out", "{dir}/out", "--quiet"}, "merge", {directory("out")});
+      add(study, "merge_with_set", {"--merge", "--out", "{dir}/out", "--quiet", "--set", "penalty=1"}, "--merge");
+      add(study, "shard_0_of_0", plus(base, {"--shard", "0/0"}), "--shard");
+      add(study, "shard_text", plus(base, {"--shard", "a/b"}), "--shard");
+    }
+    add("chapter4_table", "missing_dir", {"{dir}/none"}, "none");
+    add("chapter4_table", "file_not_dir", {"{dir}/afile"}, "afile", {file("afile", "x")});
+    add("chapter4_table", "empty_dir", {"{dir}/r"}, "thesis_comparison.csv", {directory("r")});
+    add("chapter4_table", "two_arguments", {"{dir}/r", "{dir}/r"}, "argument", {directory("r")});
+    add("chapter4_table", "csv_no_item_column", {"{dir}/r"}, "item", {file("r/st/thesis_comparison.csv", "garbage,x\n")});
+    add("chapter4_table", "csv_short_row", {"{dir}/r"}, "thesis_comparison.csv",
+        {file("r/st/thesis_comparison.csv", "a,b\n1\n")});
+  }
   return cs;
 }
 
@@ -571,7 +851,8 @@ TEST(BadInputTable, HasAtLeast150CasesOverEveryToolAndStudy) {
   std::map<std::string, int> per_tool;
   for (const auto& c : cs) ++per_tool[c.tool];
   for (const std::string t : {"single_wheel", "optimize_loads", "identify_soil", "make_synthetic_experiments",
-                              "rover_describe", "studies", "studies_mpi"})
+                              "rover_describe", "rover_sim", "realize_loads", "sample_soils", "chapter4_table",
+                              "studies", "studies_mpi"})
     EXPECT_GT(per_tool[t], 0) << t;
   // Every predefined study the index lists has cases.
   rover::test::TestTempDir root("badinput_index");
@@ -592,7 +873,7 @@ TEST(BadInputTable, HasAtLeast150CasesOverEveryToolAndStudy) {
 TEST(BadInputBaseline, ValidInvocationsSucceed) {
   const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
       {"single_wheel", kWheel},       {"optimize_loads", kLoads},     {"identify_soil", kIdentify},
-      {"make_synthetic_experiments", kSynthetic}, {"rover_describe", kDescribe},
+      {"make_synthetic_experiments", kSynthetic}, {"rover_describe", kDescribe}, {"rover_sim", kSim},
       {"single_wheel", with(kWheel, "--soil", "{dir}/soil.toml")}};
   for (const auto& [tool, base] : runs) {
     rover::test::TestTempDir root("badinput_baseline");
