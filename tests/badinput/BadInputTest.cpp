@@ -208,6 +208,13 @@ std::vector<Case> allCases() {
       {"syntax", "K = 0.015", "K = = 0.015", "soil.toml"},
       {"duplicate_key", "K = 0.015", "K = 0.015\nK = 0.02", "soil.toml"},
       {"huge_K", "K = 0.015", "K = 1e308", "'K'"},
+      {"n_tiny", "n = 1.0", "n = 1e-300", "'n'"},
+      {"n_huge", "n = 1.0", "n = 7.0", "'n'"},
+      {"K_tiny", "K = 0.015", "K = 1e-6", "'K'"},
+      {"K_y_huge", "K = 0.015", "K = 0.015\nK_y = 2.0", "K_y"},
+      {"K_y_negative", "K = 0.015", "K = 0.015\nK_y = -0.01", "K_y"},
+      {"K_y_nan", "K = 0.015", "K = 0.015\nK_y = nan", "K_y"},
+      {"pressure_modulus_negative", "k_c = 1400.0", "k_c = -200000.0", "k_c"},
   };
   for (const auto& [label, from, to, expect] : soil_faults)
     add("single_wheel", "soil_" + label, with(kWheel, "--soil", "{dir}/soil.toml"), expect,
@@ -525,6 +532,8 @@ std::vector<Case> allCases() {
     add("rover_sim", "soil_is_directory", with(kSim, "--soil", "{dir}/sdir"), "sdir", {directory("sdir")});
     add("rover_sim", "soil_nan", with(kSim, "--soil", "{dir}/soil.toml"), "k_phi",
         {soil("soil.toml", {{"k_phi = 820000.0", "k_phi = nan"}})});
+    add("rover_sim", "soil_pressure_modulus_negative", with(kSim, "--soil", "{dir}/soil.toml"), "k_c",
+        {soil("soil.toml", {{"k_c = 1400.0", "k_c = -200000.0"}})});
     add("rover_sim", "rover_missing", with(kSim, "--rover", "{dir}/none.toml"), "none.toml");
     add("rover_sim", "set_unknown", plus(kSim, {"--set", "no_such_parameter=1"}), "no_such_parameter");
     add("rover_sim", "set_nan", plus(kSim, {"--set", "payload_x_m=nan"}), "payload_x_m");
@@ -551,6 +560,7 @@ std::vector<Case> allCases() {
     const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
     for (const std::string v :
          {"models=bogus", "models=quasi_static,bogus", "models=", "models=quasi_static,,dynamic", "models=Dynamic",
+          "models=quasi_static,dynamic,quasi_static",
           "bogie_torques=", "bogie_torques=0,nan", "bogie_torques=0,101", "bogie_torques=-1e9", "bogie_torques=0;5",
           "step_heights=0.1,nan", "step_heights=2", "step_heights=0", "step_heights=-0.1", "dynamic_step=0",
           "dynamic_step=nan", "dynamic_step=1", "dynamic_max_time=1", "dynamic_max_time=inf", "dynamic_max_time=1e9",
@@ -598,6 +608,7 @@ std::vector<Case> allCases() {
   {
     const std::vector<std::string> base{"--out", "{dir}/out", "--quiet"};
     const std::vector<std::pair<std::string, std::string>> sets{
+        {"multipass_fig447", "cases=first_pass,first_pass"},
         {"rcp_design_optimum", "dynamic_local_evals=-1"},
         {"rcp_design_optimum", "dynamic_starts=0"},
         {"rcp_design_optimum", "dynamic_slope_tolerance_deg=0"},

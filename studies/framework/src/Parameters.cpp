@@ -221,6 +221,10 @@ void ParamSpec::check() const {
         } else {
           if (v.empty()) fail(o, name_, "the list is empty");
           for (const auto& t : v) checkText(t);
+          // A choice named twice would run the same points twice (and show
+          // them twice in the report): a typo, not a request.
+          for (auto it = v.begin(); !choices_.empty() && it != v.end(); ++it)
+            if (std::find(v.begin(), it, *it) != it) fail(o, name_, "'" + *it + "' is given twice" + where);
         }
       },
       value_);
