@@ -117,9 +117,10 @@ const std::vector<std::string> kIdentify{"--csv", "{data}/experiments/synthetic_
                                          "--quiet"};
 const std::vector<std::string> kSynthetic{"--soil", "{data}/soils/B.toml", "--out", "{dir}/e.csv"};
 const std::vector<std::string> kDescribe{"tiny.toml"};
-// A 10 ms run without the start-up phase: every option is checked before it.
+// A 10 ms run without the start-up phase (the start named, so that the cases
+// do not depend on the default start): every option is checked before it.
 const std::vector<std::string> kSim{"--rover", "{data}/rovers/rcp.toml", "--soil", "A", "--duration", "0.01",
-                                    "--settle", "0", "--out", "{dir}/out"};
+                                    "--start", "settle", "--settle", "0", "--out", "{dir}/out"};
 
 /// One study's parameters used by its cases.
 struct StudyParams {

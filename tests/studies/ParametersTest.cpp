@@ -87,6 +87,24 @@ TEST(StudyParameters, ConstraintsAreCheckedWithTheOriginOfTheValue) {
   EXPECT_EQ(inputError([&] { p.validate(); }), "run.toml:3: field 'wheel_radius': -0.1 is out of range: must be > 0");
 }
 
+// A list of fixed choices takes each once (a repeat would run the same points
+// twice); a free text list (soil names) may repeat, as may a number list.
+TEST(StudyParameters, AListOfFixedChoicesTakesEachChoiceOnce) {
+  Parameters p = wheelParams();
+  p.addTexts("models", {"quasi_static", "dynamic"}, "-", "models").oneOf({"quasi_static", "dynamic"});
+  p.set("models=dynamic,quasi_static");
+  EXPECT_EQ(inputError([&] { p.validate(); }), "");
+  p.set("models=quasi_static,dynamic,quasi_static");
+  EXPECT_EQ(inputError([&] { p.validate(); }), "--set: field 'models': 'quasi_static' is given twice");
+  p.set("models=dynamic");
+  p.loadConfigText("models = [\"dynamic\", \"dynamic\"]\n", "run.toml");
+  EXPECT_EQ(inputError([&] { p.validate(); }), "run.toml:1: field 'models': 'dynamic' is given twice");
+  Parameters q = wheelParams();
+  q.set("soils=A,A");
+  q.set("slips=0.5,0.5");
+  EXPECT_EQ(inputError([&] { q.validate(); }), "");
+}
+
 TEST(StudyParameters, ConfigFileAcceptsTomlValuesAndTheTextForms) {
   Parameters p = wheelParams();
   p.loadConfigText(R"(# a study configuration
