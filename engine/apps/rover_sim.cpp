@@ -269,8 +269,8 @@ int main(int argc, char** argv) {
     app.add_option("--max-iterations", so.integrator.max_iterations, "corrector iteration cap");
     so.integrator.absolute_tolerance = 1e-12;
     app.add_option("--corrector-tolerance", so.integrator.absolute_tolerance,
-                   "absolute corrector tolerance [m, rad] (default 1e-12: a rover at rest barely moves in a "
-                   "step, so the relative test alone cannot be met)");
+                   "absolute corrector tolerance [m, rad], 1e-15 to 1e-3 (default 1e-12: a rover at rest barely "
+                   "moves in a step, so the relative test alone cannot be met)");
     app.add_option("--damping", damping, "Azimi normal damping c_z of the soil [N s/m] (default: the soil file's, 600 if it gives none)");
     app.add_option("--speed-regularization", v_eps,
                    "v_eps of the wheel-soil model [m/s] (default 1e-3; --at-rest: 0.02, see README)");
@@ -280,7 +280,9 @@ int main(int argc, char** argv) {
     app.add_option("--window", so.window_s, "steady-state window [s]");
     app.add_option("--sample", so.sample_interval, "history sampling interval [s]");
     if (auto status = parseCommandLine(app, argc, argv)) return *status;
-    for (const char* f : {"--damping", "--body-velocity", "--speed-regularization", "--corrector-tolerance"}) if (app.count(f)) checkRange(f, app.get_option(f)->as<double>(), -HUGE_VAL, HUGE_VAL);  // a given nan is not "not given"
+    // NaN marks "not given" for these; a NaN given on the command line is bad input.
+    for (const char* f : {"--damping", "--body-velocity", "--speed-regularization", "--corrector-tolerance"})
+      if (app.count(f)) checkRange(f, app.get_option(f)->as<double>(), -HUGE_VAL, HUGE_VAL);
 
     RoverDescription d = readRoverDescription(file);
     if (list) {
@@ -296,6 +298,9 @@ int main(int argc, char** argv) {
     checkRange("--settle-step", so.settle_step, 1e-6, 0.01, "s");
     checkRange("--window", so.window_s, 0.01, 1e3, "s");
     checkRange("--sample", so.sample_interval, 1e-4, 10.0, "s");
+    // Below round-off of a position (~1e-16 m) the corrector cannot converge;
+    // above a millimetre it stops before the step is solved.
+    checkRange("--corrector-tolerance", so.integrator.absolute_tolerance, 1e-15, 1e-3, "m");
     if (so.integrator.max_iterations < 1 || so.integrator.max_iterations > 1000)
       throw InputError("--max-iterations: must be in [1, 1000]");
     if (!std::isnan(body_velocity)) checkRange("--body-velocity", body_velocity, -5.0, 5.0, "m/s");

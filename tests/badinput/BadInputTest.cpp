@@ -518,7 +518,7 @@ std::vector<Case> allCases() {
              {"--window", {"nan", "0"}},
              {"--sample", {"0", "inf"}},
              {"--max-iterations", {"0", "100000", "1.5"}},
-             {"--corrector-tolerance", {"nan", "inf"}},
+             {"--corrector-tolerance", {"nan", "inf", "-1", "0", "1e-300", "1"}},
              {"--damping", {"-1", "nan", "1e308"}},
              {"--body-velocity", {"inf", "6", "nan"}},
              {"--speed-regularization", {"0", "nan", "2"}},
