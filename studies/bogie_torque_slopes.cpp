@@ -157,8 +157,8 @@ struct BogieTorqueSlopes : study::Study {
           constant = "; held from t = 0: NFD " + study::fourDigits(v(cst[0], "nfd_N")) + " N, slip " + study::fourDigits(v(cst[0], "slip")) +
                      ", valid " + yes(cst[0], "valid");
         const std::string state = std::string("ours: valid ") + yes(st[s], "valid") + " (steady " +
-                                  yes(st[s], "steady") + ", every wheel loaded " + yes(st[s], "wheels_loaded") +
-                                  ", front wheels " + study::fourDigits(v(st[s], "front_N")) + " N, body pitch " +
+                                  yes(st[s], "steady") + ", stalled " + yes(st[s], "stalled") +
+                                  ", every wheel loaded " + yes(st[s], "wheels_loaded") + ", front wheels " + study::fourDigits(v(st[s], "front_N")) + " N, body pitch " +
                                   study::fourDigits(v(st[s], "pitch_deg")) + " deg)" + constant + "; quasi-static " +
                                   (v(st[s], "qs_ok") == 1.0 ? "NFD " + study::fourDigits(v(st[s], "qs_nfd_N")) + " N, slip " +
                                                                    study::fourDigits(v(st[s], "qs_slip"))
@@ -261,12 +261,26 @@ struct BogieTorqueSlopes : study::Study {
                                      q_slip.holds(), q_slip.note("torque steps", "no quasi-static steady state") +
                                                          " thesis Table 4.5"));
     }
-    if (slip_gain.count(1) && slip_gain.count(2) && slip_gain.count(3))
+    if (slip_gain.count(1) && slip_gain.count(2) && slip_gain.count(3)) {
       rows.push_back(study::trendRow(
           "the slip gain from the bogie torque is largest on the lowest-k_phi slope (case 1 > 2 > 3)",
           slip_gain[1] > slip_gain[2] && slip_gain[2] > slip_gain[3],
           "slip(first stage) - slip(last stage): " + study::fourDigits(slip_gain[1]) + ", " + study::fourDigits(slip_gain[2]) + ", " +
               study::fourDigits(slip_gain[3]) + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
+    } else if (!slip_gain.empty()) {
+      // Not judged, and said so: a case without a valid first or last stage
+      // (a stall, a lifted wheel) has no slip gain.
+      std::string known, missing;
+      for (int k = 1; k <= 3; ++k)
+        if (slip_gain.count(k))
+          known += (known.empty() ? "" : ", ") + ("case " + std::to_string(k) + " " + study::fourDigits(slip_gain[k]));
+        else
+          missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+      rows.push_back(study::trendRow(
+          "the slip gain from the bogie torque is largest on the lowest-k_phi slope (case 1 > 2 > 3)", false,
+          "not judged: no valid first or last stage on case " + missing + "; slip(first stage) - slip(last stage): " +
+              known + "; thesis Table 4.5: 0.47, 0.34, 0.24 (THESIS_CH4 3.8, derived)"));
+    }
     study::writeThesisComparison(r.dir() / "thesis_comparison.csv", rows);
     if (!r.quiet()) std::cout << "bogie_torque_slopes (Table 4.5 per stage):\n" << summary.str();
   }

@@ -158,7 +158,7 @@ struct ValidTrend {
   bool holds() const { return pairs > 0 && all; }
   /// "over N <what> (M left out: <why>);" and the details.
   std::string note(const std::string& what,
-                   const std::string& why = "not steady, a wheel off the ground or the body tipped") const {
+                   const std::string& why = "not steady, stalled, a wheel off the ground or the body tipped") const {
     return "over " + std::to_string(pairs) + " " + what + " (" + std::to_string(skipped) + " left out: " + why +
            ");" + detail;
   }
