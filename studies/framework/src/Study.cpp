@@ -62,10 +62,16 @@ std::filesystem::path dataFile(std::string_view subdir, std::string_view name, s
 }
 
 void Report::plot(const std::string& name, const PlotSpec& spec) {
-  const bool images = writePlot(dir_, name, spec, /*quiet=*/true);
-  if (plots_available_ && !images)
-    std::cerr << "warning: gnuplot failed on " << (dir_ / (name + ".gp")).string() << '\n';
+  writePlotScript(dir_, name, spec);
   plots_.push_back(name);
+}
+
+std::vector<std::string> Report::drawPlots() const {
+  const std::vector<std::string> failed = drawPlotScripts(dir_, plots_);
+  if (plots_available_)
+    for (const std::string& name : failed)
+      std::cerr << "warning: gnuplot failed on " << (dir_ / (name + ".gp")).string() << '\n';
+  return failed;
 }
 
 void Report::plotCurves(const std::string& name, const CurveSelection& selection, std::string title, std::string xlabel,

@@ -245,6 +245,7 @@ std::vector<std::string> report(const Study& study, const Prepared& p, bool quie
   const bool gnuplot = !gnuplotProgram().empty();
   Report r(p.params, table, p.dir, gnuplot, quiet);
   study.report(r);
+  r.drawPlots();  // one gnuplot process for all of the study's figures
   if (!gnuplot && !r.plots().empty())
     std::cerr << study.info().name << ": warning: gnuplot not found; wrote the plot data and scripts (.dat, .gp) "
               << "but no images (apt-get install gnuplot-nox)\n";

@@ -76,9 +76,10 @@ class Report {
   const std::filesystem::path& dir() const { return dir_; }
   /// True under --quiet: a study prints no summary of its own then.
   bool quiet() const { return quiet_; }
-  /// Writes <dir>/<name>.{dat,gp} and, when gnuplot is installed, .png and
-  /// .svg (rover::writePlot). The one missing-gnuplot warning is the
-  /// framework's, not repeated per plot.
+  /// Writes <dir>/<name>.{dat,gp} (rover::writePlotScript). The images
+  /// (.png, .svg) follow when report() has returned: the runner draws every
+  /// plot of the report with one gnuplot process (drawPlots()). The one
+  /// missing-gnuplot warning is the framework's, not repeated per plot.
   void plot(const std::string& name, const PlotSpec& spec);
   /// plot() of study::curves(results(), selection) with a title and axis
   /// labels (with units).
@@ -86,6 +87,10 @@ class Report {
                   std::string ylabel);
   /// Names of the plots written so far (recorded in meta.json).
   const std::vector<std::string>& plots() const { return plots_; }
+  /// Draws every plot written so far with one gnuplot process
+  /// (rover::drawPlotScripts); warns on stderr for each failed script when
+  /// gnuplot is installed. Returns the names without images.
+  std::vector<std::string> drawPlots() const;
 
  private:
   const Parameters& params_;
