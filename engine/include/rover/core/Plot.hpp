@@ -9,10 +9,10 @@
 /// gnuplot process (`gnuplot a.gp b.gp ...`), producing <name>.png and
 /// <name>.svg. A gnuplot start costs ~53 M instructions and the pngcairo
 /// terminal's font set-up ~35 M more per process, of ~440 M for one of
-/// rover_sim's figures (README, core: Plots), so a tool or study collects its
-/// figures and draws them once, at the end of the run. writePlot() and
-/// writePlots() do both steps. Without gnuplot they print one warning line
-/// and return false; callers carry on.
+/// rover_sim's figures (README, Conventions: Plots), so a tool or study
+/// collects its figures and draws them once, at the end of the run.
+/// writePlot() and writePlots() do both steps. Without gnuplot they print
+/// one warning line and return false; callers carry on.
 /// Images are atomic like every other output: gnuplot runs in a private
 /// temporary directory inside `dir` (the .dat files linked in), and each
 /// image is renamed into `dir` only after gnuplot exited successfully, so a
