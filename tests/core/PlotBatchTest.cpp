@@ -13,6 +13,7 @@
 
 #include "TestTempDir.hpp"
 #include "rover/core/AtomicFile.hpp"
+#include "rover/core/Error.hpp"
 #include "rover/core/Plot.hpp"
 
 using namespace rover;
@@ -137,4 +138,16 @@ TEST(PlotBatch, WithoutGnuplotWritesTheScriptsAndWarnsOnce) {
     EXPECT_TRUE(fs::exists(dir / (name + ".dat"))) << name;
     EXPECT_FALSE(fs::exists(dir / (name + ".png"))) << name;
   }
+}
+
+TEST(PlotBatch, NameOutsideThePlotFolderIsRefusedBeforeAnythingIsWritten) {
+  const rover::test::TestTempDir scratch("plotbatch");
+  const fs::path dir = scratch / "out";
+  const PlotSpec spec = batchTestSpec("x", 1.0, {});
+  for (const std::string name : {"../escape", "sub/../../escape", "/abs/escape", ""}) {
+    EXPECT_THROW(writePlotScript(dir, name, spec), Error) << name;
+    EXPECT_THROW(drawPlotScripts(dir, {name}), Error) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_FALSE(fs::exists(scratch / "escape.gp"));
 }

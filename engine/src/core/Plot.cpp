@@ -55,6 +55,17 @@ std::string oneLine(std::string s) {
   return s;
 }
 
+/// A name is a path below the plot folder: drawn in a temporary folder
+/// inside it, a "../x" or "/x" would put its images (and the data link)
+/// outside the temporary folder, unrenamed and left behind.
+void checkPlotName(const std::string& name) {
+  const std::filesystem::path p(name);
+  bool inside = !name.empty() && p.is_relative() && p.has_filename();
+  for (const auto& part : p)
+    if (part == "..") inside = false;
+  if (!inside) throw Error("plot name '" + name + "' is not a file name or relative path below the plot folder");
+}
+
 /// Runs `program script...` in `dir` with stdout and stderr on /dev/null, no
 /// shell in between (nothing in the paths is interpreted). Returns the exit
 /// status, or -1 when the process could not be started or did not exit.
@@ -85,6 +96,7 @@ int runGnuplot(const std::string& program, const std::filesystem::path& dir, con
 
 
 void writePlotScript(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec) {
+  checkPlotName(name);
   std::filesystem::create_directories(dir);
   std::ostringstream data;
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
@@ -186,6 +198,7 @@ bool drawInTemporaryDirectory(const std::string& program, const std::filesystem:
 
 std::vector<std::string> drawPlotScripts(const std::filesystem::path& dir, const std::vector<std::string>& names) {
   if (names.empty()) return {};
+  for (const std::string& name : names) checkPlotName(name);
   const std::string gnuplot = gnuplotProgram();
   if (gnuplot.empty()) return names;
   if (drawInTemporaryDirectory(gnuplot, dir, names)) return {};

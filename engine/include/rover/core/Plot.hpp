@@ -59,6 +59,7 @@ std::string gnuplotProgram();
 /// Writes <dir>/<name>.dat and <name>.gp atomically (creating `dir`); draws
 /// nothing. `name` may hold a subfolder ("sub/fig"); the script's paths are
 /// relative to `dir` (run it there: `cd dir && gnuplot sub/fig.gp`).
+/// Throws rover::Error for an empty or absolute name or one with "..".
 void writePlotScript(const std::filesystem::path& dir, const std::string& name, const PlotSpec& spec);
 
 /// Draws the scripts <dir>/<name>.gp written by writePlotScript() with one
