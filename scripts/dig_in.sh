@@ -71,12 +71,17 @@ if [[ $parts == *band* ]]; then
   done
 fi
 
-if [[ $parts == *fromqs* ]]; then
-  echo "== dynamic runs started from quasi-static states (scripts/dig_in_from_qs.cpp)"
-  L=$ROOT/build/release/engine
+# The diagnostic that starts a run from a quasi-static state (not in the CMake build).
+build_from_qs() {
+  local L=$ROOT/build/release/engine
   g++ -std=c++20 -O2 -I"$ROOT/engine/include" -I/usr/include/eigen3 "$ROOT/scripts/dig_in_from_qs.cpp" -o "$TMP/from_qs" \
     "$L/librover_rovers.a" "$L/librover_wheelsoil.a" "$L/librover_multibody.a" "$L/librover_terramechanics.a" \
     "$L/librover_terrain.a" "$L/librover_core.a" -ltomlplusplus -fopenmp
+}
+
+if [[ $parts == *fromqs* ]]; then
+  echo "== dynamic runs started from quasi-static states (scripts/dig_in_from_qs.cpp)"
+  build_from_qs
   for V in 0 0.022 0.019 0.000807; do
     echo "-- case 1, V_pose $V"
     "$TMP/from_qs" "$RCP" "$CASE1" 9 $V 6 | awk 'NR <= 3 || NR % 8 == 2'
@@ -85,9 +90,6 @@ fi
 
 if [[ $parts == *wheel* ]]; then
   echo "== one wheel in the low-speed band (case 1 soil, sinkage 64 mm: a middle wheel at the stall)"
-  L=$ROOT/build/release/engine
-  g++ -std=c++20 -O2 -I"$ROOT/engine/include" -I/usr/include/eigen3 "$ROOT/scripts/dig_in_from_qs.cpp" -o "$TMP/from_qs" \
-    "$L/librover_rovers.a" "$L/librover_wheelsoil.a" "$L/librover_multibody.a" "$L/librover_terramechanics.a" \
-    "$L/librover_terrain.a" "$L/librover_core.a" -ltomlplusplus -fopenmp
+  build_from_qs
   "$TMP/from_qs" --wheel "$CASE1" 0.064
 fi
