@@ -118,19 +118,38 @@ std::string heightLabel(double h) { return formatNumber(h) + " m"; }
 
 // The front and middle wheel torque figures of one step height (Figs.
 // 4.40-4.43 for the thesis's 0.1 m and 0.3 m steps), series added by the caller.
-std::pair<PlotSpec, PlotSpec> torquePlots(double h, const std::string& model, double T_lim) {
+// The front and middle wheel motor torque histories at one step height
+// (Figs. 4.40-4.43), one series per bogie torque T_g.
+struct TorqueFigures {
+  TorqueFigures(double height, const std::string& model, double T_lim) : h(height) {
+    const bool low = std::abs(h - 0.1) < 1e-9, high = std::abs(h - 0.3) < 1e-9;
+    const std::string fig_f = low ? "Fig. 4.40: " : high ? "Fig. 4.42: " : "";
+    const std::string fig_m = low ? "Fig. 4.41: " : high ? "Fig. 4.43: " : "";
+    const std::string tail = " step (" + model + ", T_lim " + formatNumber(T_lim) + " N m)";
+    front.title = fig_f + "front wheel motor torque, " + heightLabel(h) + tail;
+    middle.title = fig_m + "middle wheel motor torque, " + heightLabel(h) + tail;
+    front.xlabel = middle.xlabel = "Time [s]";
+    front.ylabel = middle.ylabel = "Motor torque [N m]";
+    front.legend_position = middle.legend_position = "top right";
+  }
+  void beginSeries(double T_g) {
+    front.series.push_back({"T_g = " + formatNumber(T_g) + " N m", {}, {}, "lines"});
+    middle.series.push_back(front.series.back());
+  }
+  void add(double t, double torque_front, double torque_middle) {
+    front.series.back().x.push_back(t);
+    front.series.back().y.push_back(torque_front);
+    middle.series.back().x.push_back(t);
+    middle.series.back().y.push_back(torque_middle);
+  }
+  // front_torque_h<h><suffix>, middle_torque_h<h><suffix>
+  void draw(study::Report& r, const std::string& suffix) const {
+    r.plot("front_torque_h" + formatNumber(h) + suffix, front);
+    r.plot("middle_torque_h" + formatNumber(h) + suffix, middle);
+  }
+  double h;
   PlotSpec front, middle;
-  const bool low = std::abs(h - 0.1) < 1e-9, high = std::abs(h - 0.3) < 1e-9;
-  const std::string fig_f = low ? "Fig. 4.40: " : high ? "Fig. 4.42: " : "";
-  const std::string fig_m = low ? "Fig. 4.41: " : high ? "Fig. 4.43: " : "";
-  const std::string tail = " step (" + model + ", T_lim " + formatNumber(T_lim) + " N m)";
-  front.title = fig_f + "front wheel motor torque, " + heightLabel(h) + tail;
-  middle.title = fig_m + "middle wheel motor torque, " + heightLabel(h) + tail;
-  front.xlabel = middle.xlabel = "Time [s]";
-  front.ylabel = middle.ylabel = "Motor torque [N m]";
-  front.legend_position = middle.legend_position = "top right";
-  return {front, middle};
-}
+};
 
 // One dynamic climb (and the bisection for the smallest completing T_lim).
 // Energies and the weight per side (half the rover's: both sides climb at
@@ -335,18 +354,15 @@ void StepClimbing::report(study::Report& r) const {
                      "normal_front_N", "normal_middle_N", "normal_rear_N", "traction_front_N", "traction_middle_N",
                      "statics_residual_N"});
   for (const auto& [h, v] : rows) {
-    auto [front, middle] = torquePlots(h, "quasi-static", s.law.T_lim);
+    TorqueFigures fig(h, "quasi-static", s.law.T_lim);
     for (const Row& row : v) {
       const Climb c = climb(s, h, row.T_g);
-      PlotSeries sf{"T_g = " + formatNumber(row.T_g) + " N m", {}, {}, "lines"}, sm = sf;
+      fig.beginSeries(row.T_g);
       for (const ch4::ClimbSample& q : c.result.samples) {
         // Contact forces of Fig. 4.39 (F_n, F_tau) from the statics of the same pose.
         const ch4::ClimbStatics f =
             ch4::climbStatics(c.geometry, c.masses, q.pose, q.torque_front, q.torque_middle, c.T_g);
-        sf.x.push_back(q.t);
-        sf.y.push_back(q.torque_front);
-        sm.x.push_back(q.t);
-        sm.y.push_back(q.torque_middle);
+        fig.add(q.t, q.torque_front, q.torque_middle);
         writeCsvRow(hist, {formatNumber(h), formatNumber(row.T_g), formatNumber(q.t), formatNumber(q.progress),
                            formatNumber(q.speed), formatNumber(q.torque_front), formatNumber(q.torque_middle),
                            formatNumber(q.omega_front), formatNumber(q.omega_middle), ch4::toString(q.front),
@@ -355,12 +371,8 @@ void StepClimbing::report(study::Report& r) const {
                            formatNumber(f.traction_middle),
                            formatNumber(std::max(f.residual_force, f.residual_moment / c.geometry.radius))});
       }
-      front.series.push_back(std::move(sf));
-      middle.series.push_back(std::move(sm));
     }
-    const std::string tag = formatNumber(h);
-    r.plot("front_torque_h" + tag, front);
-    r.plot("middle_torque_h" + tag, middle);
+    fig.draw(r, "");
   }
   writeFileAtomic(r.dir() / "histories.csv", hist.str());
 
@@ -387,27 +399,20 @@ void StepClimbing::report(study::Report& r) const {
                      "omega_front_rad_s", "omega_middle_rad_s", "front_phase", "middle_phase", "rear_phase",
                      "contact_force_front_N", "contact_force_middle_N"});
     for (const auto& [h, v] : dyn) {
-      auto [front, middle] = torquePlots(h, "dynamic 3-D", s.law.T_lim);
+      TorqueFigures fig(h, "dynamic 3-D", s.law.T_lim);
       for (const DynRow& row : v) {
         const ch4::DynamicClimbResult c = ch4::dynamicStepClimb(withBogieTorque(s, row.T_g), h, s.law, s.dyn);
-        PlotSeries sf{"T_g = " + formatNumber(row.T_g) + " N m", {}, {}, "lines"}, sm = sf;
+        fig.beginSeries(row.T_g);
         for (const ch4::DynamicClimbSample& q : c.samples) {
-          sf.x.push_back(q.t);
-          sf.y.push_back(q.torque_front);
-          sm.x.push_back(q.t);
-          sm.y.push_back(q.torque_middle);
+          fig.add(q.t, q.torque_front, q.torque_middle);
           writeCsvRow(dh, {formatNumber(h), formatNumber(row.T_g), formatNumber(q.t), formatNumber(q.progress),
                            formatNumber(q.speed), formatNumber(q.torque_front), formatNumber(q.torque_middle),
                            formatNumber(q.omega_front), formatNumber(q.omega_middle), ch4::toString(q.front),
                            ch4::toString(q.middle), ch4::toString(q.rear), formatNumber(q.force_front),
                            formatNumber(q.force_middle)});
         }
-        front.series.push_back(std::move(sf));
-        middle.series.push_back(std::move(sm));
       }
-      const std::string tag = formatNumber(h);
-      r.plot("front_torque_h" + tag + "_dynamic", front);
-      r.plot("middle_torque_h" + tag + "_dynamic", middle);
+      fig.draw(r, "_dynamic");
     }
     writeFileAtomic(r.dir() / "histories_dynamic.csv", dh.str());
   }

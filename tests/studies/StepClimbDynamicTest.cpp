@@ -54,6 +54,22 @@ mbd::FormulationOptions impactProjection() {
   return fo;
 }
 
+/// A rolling-wheel model under the impact projection at h = 1 ms, its
+/// contacts started and the state initialized at t = 0.
+struct RollingRun {
+  static mbd::IntegratorOptions options() {
+    mbd::IntegratorOptions io;
+    io.step = 1e-3;
+    return io;
+  }
+  explicit RollingRun(RollingWheel& w) : sim(w.sys, impactProjection(), options()), s(w.sys.initialState()) {
+    w.contacts->start(sim.multibodyData());
+    sim.initialize(s);
+  }
+  mbd::Simulator sim;
+  mbd::State s;
+};
+
 double energyOf(const RollingWheel& w, const mbd::State& s) {
   const Vec3 v = s.v.head<3>(), omega = s.v.segment<3>(3);
   return 0.5 * w.m * v.squaredNorm() + 0.5 * w.I * omega.z() * omega.z() +
@@ -71,13 +87,10 @@ TEST(StepClimbDynamic, RollingWheelClimbsAStepAboutThePin) {
   RollingWheel w;
   const double v0 = 2.0, h = 0.05, edge = 0.5;
   buildRollingWheel(w, v0, h, edge);
-  mbd::IntegratorOptions io;
-  io.step = 1e-3;
-  mbd::Simulator sim(w.sys, impactProjection(), io);
+  RollingRun run(w);
+  mbd::Simulator& sim = run.sim;
   mbd::MultibodyData& data = sim.multibodyData();
-  w.contacts->start(data);
-  mbd::State s = w.sys.initialState();
-  sim.initialize(s);
+  mbd::State& s = run.s;
   const double E0 = energyOf(w, s);
   const double I_pin = w.I + w.m * w.r * w.r;  // about the rim point
   EXPECT_NEAR(E0, 0.5 * I_pin * (v0 / w.r) * (v0 / w.r) + w.m * 9.81 * w.r, 1e-9);
@@ -145,13 +158,9 @@ TEST(StepClimbDynamic, RollingWheelMeetsAHighWallAndRollsUpIt) {
   RollingWheel w;
   const double v0 = 1.0, h = 0.5, edge = 0.5;
   buildRollingWheel(w, v0, h, edge);
-  mbd::IntegratorOptions io;
-  io.step = 1e-3;
-  mbd::Simulator sim(w.sys, impactProjection(), io);
-  mbd::MultibodyData& data = sim.multibodyData();
-  w.contacts->start(data);
-  mbd::State s = w.sys.initialState();
-  sim.initialize(s);
+  RollingRun run(w);
+  mbd::Simulator& sim = run.sim;
+  mbd::State& s = run.s;
   double omega_plus = 0, E_wall = 0, y_max = 0, y_wall = 0;
   int switches = 0;
   while (s.t < 1.2) {
