@@ -16,7 +16,9 @@
 # internal/ holds headers that in-tree code shares but the installed package
 # does not ship, because toml++ or CLI11 types appear in them:
 # rover/core/TomlFields.hpp (target rover_toml_fields, for the TOML readers)
-# and rover/core/CommandLine.hpp (target rover_cli, for the tools).
+# and rover/core/CommandLine.hpp (target rover_cli, for the tools); also
+# rover/core/FileSync.hpp (AtomicFile's fsync and temporary-name counter,
+# shared with the plot batch inside core).
 
 function(rover_engine_module module)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/*.cpp)

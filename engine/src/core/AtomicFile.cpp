@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "rover/core/Error.hpp"
+#include "rover/core/FileSync.hpp"
 
 namespace rover {
 
@@ -22,24 +23,23 @@ namespace {
 [[maybe_unused]] const char* strerrorResult(int rc, const char* buffer) { return rc == 0 ? buffer : "unknown error"; }
 [[maybe_unused]] const char* strerrorResult(const char* message, const char*) { return message; }
 
-/// A number no other AtomicFile of this process has used: concurrent writers
-/// (OpenMP threads) to the same target never share a temporary file.
+}  // namespace
+
+namespace detail {
+
 unsigned long long nextTemporaryNumber() {
   static std::atomic<unsigned long long> counter{0};
   return counter.fetch_add(1, std::memory_order_relaxed);
 }
 
-/// fsync of the directory holding `path`, so that the rename itself survives
-/// a crash (POSIX: the new directory entry is durable only once the
-/// directory is synced). Best effort: a file system that refuses is not an error.
-void syncDirectoryOf(const std::filesystem::path& path) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+void syncPath(const std::filesystem::path& path, bool directory) {
+  const int fd = ::open(path.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
   if (fd < 0) return;
   ::fsync(fd);
   ::close(fd);
 }
-}  // namespace
+
+}  // namespace detail
 
 std::string errnoMessage(int errnum) {
   char buffer[256] = {0};
@@ -60,7 +60,7 @@ AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   // Unique per process (pid), per thread (id hash) and per object (counter).
   tmp_ += ".tmp." + std::to_string(::getpid()) + "." +
           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()) % 1000000007ULL) + "." +
-          std::to_string(nextTemporaryNumber());
+          std::to_string(detail::nextTemporaryNumber());
   out_.open(tmp_, std::ios::out | std::ios::trunc);
   if (!out_) throw Error("cannot write " + tmp_.string() + ": " + errnoMessage(errno));
 }
@@ -78,16 +78,12 @@ void AtomicFile::commit() {
   if (!out_) throw Error("write failed: " + tmp_.string());
   out_.close();
   // fsync so that a crash after the rename cannot expose an empty file.
-  int fd = ::open(tmp_.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  detail::syncPath(tmp_, false);
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec) throw Error("cannot rename " + tmp_.string() + " to " + path_.string() + ": " + errnoMessage(ec.value()));
   committed_ = true;
-  syncDirectoryOf(path_);
+  detail::syncPath(path_.has_parent_path() ? path_.parent_path() : std::filesystem::path("."), true);
 }
 
 void writeFileAtomic(const std::filesystem::path& path, std::string_view content) {

@@ -6,7 +6,6 @@
 #include <unistd.h>  // environ (g++ defines _GNU_SOURCE)
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <iostream>
@@ -15,6 +14,7 @@
 #include "rover/core/AtomicFile.hpp"
 #include "rover/core/Csv.hpp"
 #include "rover/core/Error.hpp"
+#include "rover/core/FileSync.hpp"
 
 namespace rover {
 
@@ -136,15 +136,6 @@ void writePlotScript(const std::filesystem::path& dir, const std::string& name, 
 
 namespace {
 
-/// fsync of a file or directory (best effort), so that after a crash a
-/// renamed image is complete, as AtomicFile guarantees for the other files.
-void syncPath(const std::filesystem::path& p, bool directory) {
-  const int fd = ::open(p.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 /// Draws `names` with one gnuplot process in a fresh directory inside `dir`
 /// that holds a link to each <name>.dat, then renames every file gnuplot
 /// wrote there into `dir`. Returns true when gnuplot exited with 0; on
@@ -152,12 +143,11 @@ void syncPath(const std::filesystem::path& p, bool directory) {
 bool drawInTemporaryDirectory(const std::string& program, const std::filesystem::path& dir,
                               const std::vector<std::string>& names) {
   namespace fs = std::filesystem;
-  static std::atomic<unsigned> counter{0};
   std::error_code ec;
   const fs::path base = fs::absolute(dir, ec);
   if (ec) return false;
   const fs::path tmp =
-      base / (".plots.tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1)));
+      base / (".plots.tmp." + std::to_string(::getpid()) + "." + std::to_string(detail::nextTemporaryNumber()));
   if (!fs::create_directory(tmp, ec) || ec) return false;
   bool ok = true;
   std::vector<fs::path> linked;  // relative to tmp: not gnuplot's outputs
@@ -184,11 +174,11 @@ bool drawInTemporaryDirectory(const std::string& program, const std::filesystem:
     }
     if (ec) ok = false;
     for (const fs::path& rel : outputs) {
-      syncPath(tmp / rel, false);
+      detail::syncPath(tmp / rel, false);
       fs::rename(tmp / rel, base / rel, ec);
       if (ec) ok = false;
     }
-    if (!outputs.empty()) syncPath(base, true);
+    if (!outputs.empty()) detail::syncPath(base, true);
   }
   fs::remove_all(tmp, ec);  // the links, not their targets
   return ok;
