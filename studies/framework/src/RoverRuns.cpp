@@ -67,18 +67,25 @@ RunCheck checkRun(const SimulationResult& r) {
       c.mean_normal_N += w.normal / static_cast<double>(r.steady.wheels.size());
     }
   }
-  // Pitch about the lateral axis z (x forward, y up): the angle of the body's
-  // x axis above the terrain's x-z plane, averaged over the steady span.
+  const double pitch = meanPitchDeg(r.history, r.steady.from_s, r.steady.to_s);  // over the steady span
+  c.pitch_deg = std::isnan(pitch) ? 0.0 : pitch;
+  return c;
+}
+
+double pitchDeg(const mbd::Quat& orientation) {
+  const mbd::Mat3 R = orientation.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
+}
+
+double meanPitchDeg(const std::vector<Sample>& history, double from_s, double to_s) {
   double pitch = 0.0;
   int n = 0;
-  for (const Sample& s : r.history)
-    if (s.t >= r.steady.from_s - 1e-9 && s.t <= r.steady.to_s + 1e-9) {
-      const mbd::Mat3 R = s.orientation.toRotationMatrix();
-      pitch += std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
+  for (const Sample& s : history)
+    if (s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9) {
+      pitch += pitchDeg(s.orientation);
       ++n;
     }
-  c.pitch_deg = n ? pitch / n : 0.0;
-  return c;
+  return n ? pitch / n : std::numeric_limits<double>::quiet_NaN();
 }
 
 SlopeRun runSlope(const RoverDescription& desc, const terra::Soil& soil, double slope_deg, const RoverRunOptions& o) {

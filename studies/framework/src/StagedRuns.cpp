@@ -23,11 +23,6 @@ constexpr double kLoadedFraction = 0.02;
 // A body pitched more than this has tipped over [deg].
 constexpr double kMaxPitchDeg = 30.0;
 
-double pitchDeg(const mbd::Quat& q) {
-  const mbd::Mat3 R = q.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
-}
-
 std::vector<double> field(const std::vector<Sample::Wheel>& w, double Sample::Wheel::*member) {
   std::vector<double> out;
   for (const auto& x : w) out.push_back(x.*member);
@@ -214,15 +209,8 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       set("slip", st.mean.rover_slip);
       wheelColumns(st.mean.wheels);
       if (drawbar) set("drawbar_pull_N", st.mean.drawbar_pull);
-      // Mean body pitch over the averaging span.
-      double pitch = 0.0;
-      int count = 0;
-      for (const Sample& s : run.sim.history)
-        if (s.t >= st.mean.from_s - 1e-9 && s.t <= st.mean.to_s + 1e-9) {
-          pitch += pitchDeg(s.orientation);
-          ++count;
-        }
-      set("pitch_deg", count ? pitch / count : kNaN);
+      const double pitch = meanPitchDeg(run.sim.history, st.mean.from_s, st.mean.to_s);  // NaN: no sample
+      set("pitch_deg", pitch);
       // A steady state of the rover driving on its six wheels: the window
       // criterion met, every wheel on the ground, the body not tipped over
       // (the model has no body-ground contact), and (free body) moving: a
@@ -231,9 +219,7 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       const bool stalled = !drawbar && st.mean.reached &&
                            isStall(st.mean.rover_slip, description::meanRimSpeed(sc.desc), kDrivingSpeedRegularization);
       set("stalled", stalled ? 1.0 : 0.0);
-      set("valid", st.mean.reached && st.wheels_loaded && !stalled && count && std::abs(pitch / count) < kMaxPitchDeg
-                       ? 1.0
-                       : 0.0);
+      set("valid", st.mean.reached && st.wheels_loaded && !stalled && std::abs(pitch) < kMaxPitchDeg ? 1.0 : 0.0);
       // Joint stops (rcp.toml's bogie limits): how many sit on a stop over
       // the averaging span (mean penetration > 0) and the largest |mean stop
       // torque|. A valid stage with a bogie on its stop is a state of the

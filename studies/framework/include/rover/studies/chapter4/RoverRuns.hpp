@@ -91,6 +91,13 @@ struct RunCheck {
 };
 RunCheck checkRun(const description::SimulationResult& result);
 
+/// Body pitch about the lateral axis z (x forward, y up) [deg]: the angle of
+/// the body's x axis above the terrain's x-z plane.
+double pitchDeg(const mbd::Quat& orientation);
+/// Mean pitchDeg of the samples with from_s <= t <= to_s (1e-9 s slack);
+/// NaN when there are none.
+double meanPitchDeg(const std::vector<description::Sample>& history, double from_s, double to_s);
+
 /// Steady-state rover slip and sample NFD of one uphill run at `slope_deg`.
 struct SlopeRun {
   double slope_deg = 0.0;
