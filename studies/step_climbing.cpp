@@ -462,7 +462,8 @@ void StepClimbing::report(study::Report& r) const {
 
   // ---- thesis_comparison.csv.
   std::vector<study::ThesisComparisonRow> cmp;
-  auto falls = [](const std::vector<Row>& v, double Row::*field) {
+  // Strictly falling along T_g (Row or DynRow).
+  auto falls = [](const auto& v, auto field) {
     bool ok = v.size() >= 2;
     for (std::size_t k = 1; k < v.size(); ++k) ok = ok && v[k].*field < v[k - 1].*field;
     return ok;
@@ -524,11 +525,6 @@ void StepClimbing::report(study::Report& r) const {
                  "thesis L1098; ours: smallest T_lim that carries the front wheels over the wall and corner at T_g = "
                  "30 N m (the middle wheels' climb is not included)"});
   // The dynamic model's rows (the quasi-static rows above are kept as they were).
-  auto fallsDyn = [](const std::vector<DynRow>& v, double DynRow::*field) {
-    bool ok = v.size() >= 2;
-    for (std::size_t k = 1; k < v.size(); ++k) ok = ok && v[k].*field < v[k - 1].*field;
-    return ok;
-  };
   auto listDyn = [](const std::vector<DynRow>& v, double DynRow::*field) {
     std::string out;
     for (const DynRow& row : v)
@@ -541,7 +537,7 @@ void StepClimbing::report(study::Report& r) const {
     const std::string label = heightLabel(h) + " step" + (fig.empty() ? "" : " (" + fig + ")");
     if (s.dynamic_required >= 2)
       cmp.push_back(study::trendRow(
-          "dynamic 3-D model: T_max falls as T_g rises, " + label + ", whole climb", fallsDyn(v, &DynRow::required),
+          "dynamic 3-D model: T_max falls as T_g rises, " + label + ", whole climb", falls(v, &DynRow::required),
           "smallest T_lim that completes the dynamic climb (bisection, " + formatNumber(s.required_tolerance) +
               " N m) over T_g = " + listDyn(v, &DynRow::T_g) + " N m: " + listDyn(v, &DynRow::required) +
               " N m (n/a: not completed even at T_lim " + formatNumber(s.law.T_lim) +
@@ -549,16 +545,16 @@ void StepClimbing::report(study::Report& r) const {
     if (s.dynamic_required)
       cmp.push_back(study::trendRow(
           "dynamic 3-D model: T_max falls as T_g rises, " + label + ", front wheels' climb (wall and corner)",
-          fallsDyn(v, &DynRow::required_front),
+          falls(v, &DynRow::required_front),
           "smallest T_lim that carries the front wheels onto the top in the dynamic run, over the same T_g: " +
               listDyn(v, &DynRow::required_front) + " N m; the phase the thesis singles out, L1412"));
     cmp.push_back(study::trendRow(
-        "dynamic 3-D model: peak wheel torque falls as T_g rises, " + label + ", whole climb", fallsDyn(v, &DynRow::T_max),
+        "dynamic 3-D model: peak wheel torque falls as T_g rises, " + label + ", whole climb", falls(v, &DynRow::T_max),
         "peak front or middle torque of the dynamic history at T_lim " + formatNumber(s.law.T_lim) +
             " N m over the same T_g: " + listDyn(v, &DynRow::T_max) + " N m; thesis L1405, L1414"));
     cmp.push_back(study::trendRow(
         "dynamic 3-D model: front motor's peak torque of the front wheels' climb falls as T_g rises, " + label,
-        fallsDyn(v, &DynRow::front_climb_front),
+        falls(v, &DynRow::front_climb_front),
         "largest front torque while the front wheels are on the wall or pinned at the corner (dynamic, T_lim " +
             formatNumber(s.law.T_lim) + " N m) over the same T_g: " + listDyn(v, &DynRow::front_climb_front) +
             " N m; the phase the thesis singles out, L1412"));
