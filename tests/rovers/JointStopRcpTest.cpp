@@ -178,9 +178,11 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
   const QuasiStaticResult r = atRestQuasiStatic(d), r_free = atRestQuasiStatic(free);
   const double duration = 4.0;
   const SimulationResult dyn = settledAtRest(d, duration);
-  // The settled state has brief load blips (about one per 2.5 s, as the
-  // at-rest soil regularization creeps) that defeat the window criterion, so
-  // each wheel's load is the median over the last 2 s of samples.
+  // Each wheel's load is the median over the last 2 s of samples. (Before
+  // the multipass compaction read the leader's contact slip, which fades to
+  // 0 at rest, the raw slip of a leader at rest flipped between -1 and +1
+  // with the sign of its creep, and with it the follower's soil: load blips,
+  // 0.6 % off the quasi-static loads, and 911 corrector cap hits in 4 s.)
   std::vector<double> median(r.wheels.size());
   for (std::size_t k = 0; k < r.wheels.size(); ++k) {
     std::vector<double> v;
@@ -201,7 +203,8 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
     moved = std::max(moved, std::abs(r.wheels[k].normal_N - r_free.wheels[k].normal_N));
   }
   std::printf("largest relative difference %.3g\n", worst);
-  EXPECT_LT(worst, 1e-2);
+  EXPECT_LT(worst, 1e-6);  // settled onto the quasi-static equilibrium (2e-14 when written)
+  EXPECT_EQ(dyn.stats.corrector_cap_hits, 0);
   EXPECT_GT(moved, 1.0);  // [N]: the stop changed the equilibrium
   // The quasi-static bogie angle is past the narrowed stop too.
   bool found = false;

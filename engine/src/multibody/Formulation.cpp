@@ -338,14 +338,32 @@ int ForwardDynamics::project(double t, Eigen::VectorXd& q, Eigen::VectorXd& v) {
   // steps: with L refreshed only every refactor_interval steps, the Bricard
   // order test lost its second order at 0.25 ms without this), and when an
   // iteration diverges.
+  //
+  // Both tests concern the correction steps only: when the state already
+  // meets the tolerances (phi and A v + b, Eqs. B.29-B.30, the common case:
+  // the RCP climbing on soil needs a correction in ~1.5 % of its steps) no
+  // step is taken, nothing is displaced, and L is left as it is (the next
+  // solve checks its staleness against its own terms). Refactoring anyway,
+  // as before, spent 1704 factorizations in the 2000 settling steps of the
+  // RCP run on states whose violation (1.5-2e-11) was below the tolerance.
   {
-    const double stale = staleness(pterms_);
-    double violation = L.m ? pterms_.phi.lpNorm<Eigen::Infinity>() : 0.0;
+    const double phi_norm = L.m ? pterms_.phi.lpNorm<Eigen::Infinity>() : 0.0;
+    double vel_norm = 0.0;
     if (L.m && opt_.project_velocities) {
       multiplyA(L, pterms_, v, w_);
       w_ += pterms_.b;
-      violation = std::max(violation, w_.lpNorm<Eigen::Infinity>());
+      vel_norm = w_.lpNorm<Eigen::Infinity>();
     }
+    const bool positions_ok = !opt_.project_positions || phi_norm <= opt_.projection_tolerance;
+    const bool velocities_ok = !opt_.project_velocities || vel_norm <= opt_.projection_tolerance;
+    if (positions_ok && velocities_ok) {
+      // What the loops below would report after zero corrections.
+      if (opt_.project_positions) last_phi_ = phi_norm;
+      if (opt_.project_velocities) last_vel_ = vel_norm;
+      return 0;
+    }
+    const double stale = staleness(pterms_);
+    const double violation = std::max(phi_norm, vel_norm);
     if (stale > opt_.refactor_threshold || stale * penaltyValue() * violation > opt_.projection_tolerance)
       factorLeadMatrix(pterms_);
   }
@@ -421,6 +439,29 @@ int ForwardDynamics::project(double t, Eigen::VectorXd& q, Eigen::VectorXd& v) {
     if (corrections > before) mu_vel_ = mu_;
   }
   return corrections;
+}
+
+bool ForwardDynamics::projectionIdle(const Terms& terms, const Eigen::VectorXd& dq, const Eigen::VectorXd& v) {
+  if (!projects()) return true;
+  prepare();
+  const BlockLayout& L = sys_.layout();
+  const double limit = kIdlePredictionMargin * opt_.projection_tolerance;
+  double phi = 0.0, vel = 0.0;
+  if (L.m && opt_.project_positions) {
+    multiplyA(L, terms, dq, w_);
+    w_ += terms.phi;
+    phi = w_.lpNorm<Eigen::Infinity>();
+    if (!(phi <= limit)) return false;
+  }
+  if (L.m && opt_.project_velocities) {
+    multiplyA(L, terms, v, w_);
+    w_ += terms.b;
+    vel = w_.lpNorm<Eigen::Infinity>();
+    if (!(vel <= limit)) return false;
+  }
+  if (opt_.project_positions) last_phi_ = phi;
+  if (opt_.project_velocities) last_vel_ = vel;
+  return true;
 }
 
 // ------------------------------------------------------------ Schur complement

@@ -273,10 +273,25 @@ void Simulator::step(State& s) {
        << " s; the solution may be inaccurate (further cases counted in stats().corrector_cap_hits)";
     warnOnce(warned_corrector_, os.str());
   }
+  // Eqs. (B.29)-(B.30) correct the drift the step left; on a smooth run
+  // (the RCP climbing on soil) ~98 % of the steps leave none above the
+  // tolerance, and the projection's evaluation at the new state (a third of
+  // a step's cost) only confirms it. A converged corrector's last evaluation,
+  // terms_ at qn_ with q1_ = qn_ (+) dq, predicts that confirmation to first
+  // order in dq. Only fixed-point and Newton steps that converged use it
+  // (with project_each_iteration the corrector projected already).
+  bool skip_projection = false;
+  if (projects && converged && iopt_.predict_idle_projection && !iopt_.project_each_iteration) {
+    sys_.difference(qn_, q1_, dx_);
+    skip_projection = fd_.projectionIdle(terms_, dx_, v1_);
+  }
   s.t = t1;
   s.q.swap(q1_);
   s.v.swap(v1_);
-  if (projects) project(s);
+  if (skip_projection)
+    ++stats_.projections_skipped;
+  else if (projects)
+    project(s);
   last_accel_change_ = (acc1_ - acc_).lpNorm<Eigen::Infinity>();
   acc_prev_ = acc_;
   have_prev_ = true;

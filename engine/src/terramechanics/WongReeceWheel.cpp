@@ -161,6 +161,7 @@ WheelForces WongReeceWheel::evaluateAtSlip(double z, double slip, double slip_an
   f.normal = std::max(0.0, p.normal_sigma + p.normal_tau);
   f.resisting_torque = p.torque;
   f.slip = slip;
+  f.contact_slip = slip;
   f.theta1 = p.theta1;
   f.theta_m = p.theta_m;
   f.shear_displacement_exit = p.shear_exit;
@@ -179,7 +180,7 @@ struct EvalSoilT {
 };
 template <class T>
 struct EvalOutT {
-  T traction{}, resistance{}, normal{}, torque{}, damping{}, side_shear{}, bulldozing{};
+  T traction{}, resistance{}, normal{}, torque{}, damping{}, side_shear{}, bulldozing{}, contact_slip{};
 };
 }  // namespace detail
 
@@ -241,16 +242,19 @@ detail::EvalOutT<T> WongReeceWheel::evaluateT(const WheelState& s, const T& z, c
   // Direction of travel: forward patch for v >= 0 (and for v = 0 the blend below).
   const bool forward = s.v_t > 0.0 || (s.v_t == 0.0 && s.omega >= 0.0);
   f.slip = forward ? generalizedSlip(s.v_t, s.omega, r) : generalizedSlip(-s.v_t, -s.omega, r);
+  // Weight of the forward patch: 1 for v >= v_eps, 0 for v <= -v_eps.
+  const T w_fwd = v_eps > 0.0 ? smoothstepT(T(0.5 * (v_t / v_eps + 1.0))) : T(forward ? 1.0 : 0.0);
+  const T speed = maxT(absT(v_t), absT(T(r * omega)));
+  const T kappa = v_eps > 0.0 ? smoothstepT(T(speed / v_eps)) : T(1.0);
+  // The patches' slips, kappa i(v, omega) ahead and kappa i(-v, -omega) =
+  // -kappa i(v, omega) behind, weighted as their forces are below.
+  out.contact_slip = kappa * (T(2.0) * w_fwd - T(1.0)) * generalizedSlipT(v_t, omega, r);
+  f.contact_slip = value(out.contact_slip);
   if (!(s.z > 0.0)) {
     f.regime = MotionRegime::NoContact;
     return out;
   }
   f.regime = classifyRegime(s.v_t, s.omega, r, v_eps);
-
-  // Weight of the forward patch: 1 for v >= v_eps, 0 for v <= -v_eps.
-  const T w_fwd = v_eps > 0.0 ? smoothstepT(T(0.5 * (v_t / v_eps + 1.0))) : T(forward ? 1.0 : 0.0);
-  const T speed = maxT(absT(v_t), absT(T(r * omega)));
-  const T kappa = v_eps > 0.0 ? smoothstepT(T(speed / v_eps)) : T(1.0);
 
   const bool lateral = options_.lateral == LateralModel::Ishigami2007;
   T Ft{}, Rc{}, Fn_sigma{}, Fn_tau{}, Tr{}, Fs{}, Fu{};
@@ -341,6 +345,7 @@ WheelForces WongReeceWheel::evaluate(const WheelState& s, const WheelState& ds, 
       Dual(soil_.density_kg_m3 * options_.gravity, dsoil.density * options_.gravity), Dual(soil_.c_z)};
   const auto o = evaluateT<Dual>(s, Dual(s.z, ds.z), Dual(s.z_dot, ds.z_dot), Dual(s.v_t, ds.v_t),
                                  Dual(s.omega, ds.omega), Dual(s.v_y, ds.v_y), soil, f);
+  d.contact_slip = o.contact_slip.d;
   if (f.regime == MotionRegime::NoContact) return f;
   f.traction = o.traction.v;
   f.resistance = o.resistance.v;

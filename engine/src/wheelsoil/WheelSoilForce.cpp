@@ -135,8 +135,9 @@ bool WheelSoilForce::evaluateWheel(int k, const mbd::ForceInput& in, WheelSoilDa
   rd.pass = slot.pass;
   if (slot.pass > 1) {
     // Soil compacted by the wheels ahead, Eqs. (4.8)-(4.10), with the slip of
-    // the wheel immediately ahead in this same evaluation.
-    const double lead_slip = data.wheels_[static_cast<std::size_t>(slot.leader)].reading.forces.slip;
+    // the wheel immediately ahead in this same evaluation: the slip its contact
+    // patches see (WheelForces::contact_slip), continuous at rest.
+    const double lead_slip = data.wheels_[static_cast<std::size_t>(slot.leader)].reading.forces.contact_slip;
     terra::multipassSoil(spec.soil, slot.pass - 1, lead_slip, w.current);
     w.model.setSoil(w.current);
   }
@@ -229,26 +230,8 @@ void WheelSoilForce::mapForces(WheelReading& rd, double r) const {
 // density and (moduli_follow_density) k_c, k_phi, which gives the block of the
 // follower's wrench with respect to the leader's body through di_L/d(v_t, omega).
 namespace {
-using Row12 = Eigen::Matrix<double, 1, 12>;
 using Mat3x12 = Eigen::Matrix<double, 3, 12>;
 using mbd::skew;
-
-// d i / d(v_t, omega) of generalizedSlip (same branches: scale = max(|r omega|, |v_t|)).
-void slipPartials(double v, double omega, double r, double& di_dv, double& di_dw) {
-  const double rw = r * omega;
-  di_dv = di_dw = 0.0;
-  const double scale = std::max(std::abs(rw), std::abs(v));
-  if (scale == 0.0) return;
-  const double i = (rw - v) / scale;
-  if (i < -2.0 || i > 2.0) return;  // clamped
-  if (!(std::abs(rw) < std::abs(v))) {  // scale = |r omega|: i = (rw - v)/|rw|
-    di_dv = -1.0 / std::abs(rw);
-    di_dw = r * v / (rw * std::abs(rw));
-  } else {  // scale = |v|: i = (rw - v)/|v|
-    di_dw = r / std::abs(v);
-    di_dv = -rw / (v * std::abs(v));
-  }
-}
 }  // namespace
 
 bool WheelSoilForce::jacobian(const mbd::ForceInput& in, mbd::ForceElementData* data,
@@ -290,11 +273,14 @@ bool WheelSoilForce::jacobian(const mbd::ForceInput& in, mbd::ForceElementData* 
     Eigen::Matrix<double, 4, 5> dm = Eigen::Matrix<double, 4, 5>::Zero();
     const int nq = lateral_ ? 5 : 4;
     terra::WheelForces df;
+    double dslip_dvt = 0.0, dslip_domega = 0.0;  // of contact_slip, for the followers
     for (int j = 0; j < nq; ++j) {
       terra::WheelState ds;
       (j == 0 ? ds.z : j == 1 ? ds.z_dot : j == 2 ? ds.v_t : j == 3 ? ds.omega : ds.v_y) = 1.0;
       rd.forces = w.model.evaluate(rd.state, ds, terra::SoilTangent{}, df);
       dm.col(j) << df.drawbar_pull, df.normal, df.resisting_torque, df.lateral;
+      if (j == 2) dslip_dvt = df.contact_slip;
+      if (j == 3) dslip_domega = df.contact_slip;
     }
     // The reading as apply() leaves it (the dual evaluation's values may
     // differ in the last bits: pow is exp(n log x) on duals).
@@ -319,22 +305,14 @@ bool WheelSoilForce::jacobian(const mbd::ForceInput& in, mbd::ForceElementData* 
     Jv << dF.rightCols<6>(), dT.rightCols<6>();
     out.add(body, body, Jx, Jv);
 
-    // This wheel's slip as seen by a follower: slip = sigma i(v_t, omega).
-    {
-      const auto& st = rd.state;
-      // The model's slip is i(v_t, omega) travelling forwards and
-      // i(-v_t, -omega) = -i(v_t, omega) backwards.
-      const bool forward = st.v_t > 0.0 || (st.v_t == 0.0 && st.omega >= 0.0);
-      double di_dv = 0.0, di_dw = 0.0;
-      slipPartials(st.v_t, st.omega, geo.r, di_dv, di_dw);
-      const double sigma = forward ? 1.0 : -1.0;
-      w.dslip = sigma * (di_dv * dq.row(2) + di_dw * dq.row(3));
-    }
+    // This wheel's contact slip as seen by a follower (it depends on v_t and
+    // omega only).
+    w.dslip = dslip_dvt * dq.row(2) + dslip_domega * dq.row(3);
     // Multipass: the block of this wheel's wrench with respect to its leader's body.
     const Slot& slot = slots_[k];
     if (slot.pass > 1) {
       const auto& lead = d.wheels_[static_cast<std::size_t>(slot.leader)];
-      const double i_L = lead.reading.forces.slip;
+      const double i_L = lead.reading.forces.contact_slip;
       const auto& mp = wheels_[k].soil.multipass;
       // Eq. (4.8): f = 1 + (1 - exp(-i/k1)) k2 + k3 n_p, i clamped to [0, 1].
       const double df_di = (i_L > 0.0 && i_L < 1.0) ? mp.k2 * std::exp(-i_L / mp.k1) / mp.k1 : 0.0;

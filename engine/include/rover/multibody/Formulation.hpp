@@ -184,6 +184,20 @@ class ForwardDynamics {
   /// projected q). Returns the number of position plus velocity corrections.
   int project(double t, Eigen::VectorXd& q, Eigen::VectorXd& v);
 
+  /// Whether project() at (q, v) would correct nothing, predicted without
+  /// evaluating at q: from `terms` (eval::kAll) at a nearby q0 with
+  /// q = q0 (+) dq, phi(q) ~ phi(q0) + A(q0) dq and A(q) v + b(q) ~ A(q0) v +
+  /// b(q0), first order in dq (the Simulator passes its corrector's last
+  /// iterate: |dq| is below the corrector tolerance, ~1e-12, so the neglected
+  /// terms are orders below projection_tolerance). True when each projected
+  /// violation is predicted below kIdlePredictionMargin x projection_tolerance;
+  /// then lastPositionViolation() and lastVelocityViolation() report the
+  /// predictions. False: call project(), which measures and corrects.
+  bool projectionIdle(const Terms& terms, const Eigen::VectorXd& dq, const Eigen::VectorXd& v);
+  /// Margin of projectionIdle(): a prediction between it and 1 x the
+  /// tolerance goes to project(), which then finds it idle or not itself.
+  static constexpr double kIdlePredictionMargin = 0.5;
+
   /// Penalty factors alpha (m), set by the first factorLeadMatrix().
   const Eigen::VectorXd& penaltyFactors() const { return alpha_; }
   /// The terms evaluated by the last projection (phi, A, b at the projected state).

@@ -143,6 +143,14 @@ struct IntegratorOptions {
   int refactor_interval = 20;         ///< ALF: at most this many steps between factorizations of L
   bool refactor_each_iteration = false; ///< factor L at every corrector iteration (exact Newton-like)
   bool project_each_iteration = false;  ///< project inside the corrector loop too (Fig. B.2)
+  /// Skip the end-of-step projection when the corrector's last evaluation
+  /// predicts it idle (ForwardDynamics::projectionIdle, Simulator::step). The
+  /// trajectory is the same as without (the skipped projections would have
+  /// corrected nothing); what differs: lastPositionViolation() and
+  /// lastVelocityViolation() are the predictions, and the kinematics in
+  /// multibodyData() are those of the corrector's last iterate (within the
+  /// corrector tolerance of the new state) instead of the projection's.
+  bool predict_idle_projection = true;
   /// ALF inside the corrector stops at this fraction of the previous
   /// corrector iteration's acceleration change (0: always to full tolerance,
   /// the default: 0.1 let a partly converged solve through at small h, which
@@ -160,6 +168,7 @@ struct SimulatorStats {
   long corrector_cap_hits = 0;     ///< steps whose corrector did not converge
   long formulation_cap_hits = 0;   ///< solves whose ALF/refinement did not converge
   long projection_corrections = 0;
+  long projections_skipped = 0;    ///< steps whose projection was predicted idle (ForwardDynamics::projectionIdle)
   long safeguard_factorizations = 0;  ///< refactorizations of a frozen L that stopped contracting
   long newton_iterations = 0;      ///< corrector iterations that took a Newton step
   long jacobian_evaluations = 0;   ///< force-Jacobian evaluations (whole system)

@@ -110,6 +110,15 @@ struct WheelForces {
   double contact_torque = 0.0;      ///< T_r - r (F_t - R_c) [N m]
   // Internals.
   double slip = 0.0;                     ///< generalized slip, see file comment [-]
+  /// The slip the contact patches see: kappa (w_fwd i_fwd + (1 - w_fwd) i_bwd)
+  /// = kappa (2 w_fwd - 1) i(v_t, omega) (file comment, Regularization). It is
+  /// `slip` in motion (|v_t| >= v_eps), fades to 0 at rest and is continuous
+  /// across v_t = 0, where `slip` jumps between +-1. The multipass compaction
+  /// of a follower reads this one (WheelSoilForce): with `slip`, a leader
+  /// standing still flipped the follower's soil between f(0) and f(1) of
+  /// Eq. (4.8) with the sign of a 1e-9 m/s creep, a force jump no corrector
+  /// can converge on. The steady model (evaluateAtSlip) sets it to `slip`.
+  double contact_slip = 0.0;
   double theta1 = 0.0;                   ///< entry angle [rad]
   double theta2 = 0.0;                   ///< exit angle [rad] (always 0)
   double theta_m = 0.0;                  ///< angle of maximum normal stress [rad]
@@ -160,8 +169,8 @@ class WongReeceWheel {
   /// The same, and in `d` the exact derivative (forward-mode dual numbers
   /// through the same code, the discrete model's own derivative) of traction,
   /// resistance, normal, damping, resisting_torque, drawbar_pull, lateral,
-  /// side_shear and bulldozing along the state direction `ds` and the soil
-  /// direction `dsoil` (the other fields of `d` are zero). Where the model has
+  /// side_shear, bulldozing and contact_slip along the state direction `ds`
+  /// and the soil direction `dsoil` (the other fields of `d` are zero). Where the model has
   /// a kink (pure rolling, i = 0; the clip F_n >= 0; the touchdown z = 0) it
   /// is the derivative of the branch the value takes.
   WheelForces evaluate(const WheelState& state, const WheelState& ds, const SoilTangent& dsoil,
