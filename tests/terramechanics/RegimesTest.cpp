@@ -231,3 +231,56 @@ TEST(Wheel, GrouserHeightAddsToTheRadius) {
   EXPECT_DOUBLE_EQ(a.traction, b.traction);
   EXPECT_DOUBLE_EQ(a.normal, b.normal);
 }
+
+// The slip the contact patches see (WheelForces::contact_slip, what the
+// multipass compaction of a follower reads): the generalized slip in motion,
+// 0 at rest, and continuous where the generalized slip jumps (v_t through 0
+// with the wheel spinning: +1 ahead, -1 behind), with the exact derivative.
+TEST(Regimes, ContactSlipIsTheSlipInMotionZeroAtRestAndContinuous) {
+  const WongReeceWheel w(kWheel, soilB());
+  const double r = kWheel.radius, eps = w.options().speed_regularization;
+  for (double v : {eps, 0.05, -0.05})
+    for (double omega : {-0.4, 0.0, 0.1, 0.4}) {
+      const auto f = w.evaluate({0.02, 0.0, v, omega});
+      EXPECT_EQ(f.contact_slip, f.slip) << v << " " << omega;
+    }
+  EXPECT_EQ(w.evaluate({0.02, 0.0, 0.0, 0.0}).contact_slip, 0.0);
+  for (double v : {1e-9, -1e-9}) {
+    const auto f = w.evaluate({0.02, 0.0, v, 0.0});  // a creeping wheel at rest
+    EXPECT_EQ(std::abs(f.slip), 1.0);
+    EXPECT_LT(std::abs(f.contact_slip), 1e-12);
+  }
+  // v_t through 0 with the wheel spinning forwards (a stall) and backwards.
+  struct Line { double v0, w0, dv, dw; };
+  for (const Line& L : {Line{-3 * eps, 0.5, 6 * eps, 0.0}, Line{-3 * eps, -0.5, 6 * eps, 0.0}}) {
+    const int n = 4000;
+    double max_step = 0.0, max_slip_step = 0.0, prev = 0.0, prev_slip = 0.0;
+    for (int k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      const auto f = w.evaluate({0.02, 0.0, L.v0 + t * L.dv, L.w0 + t * L.dw});
+      if (k > 0) {
+        max_step = std::max(max_step, std::abs(f.contact_slip - prev));
+        max_slip_step = std::max(max_slip_step, std::abs(f.slip - prev_slip));
+      }
+      prev = f.contact_slip;
+      prev_slip = f.slip;
+    }
+    EXPECT_GT(max_slip_step, 1.0);  // the generalized slip jumps here
+    EXPECT_LT(max_step, 0.01);      // the contact slip does not (C1 blends over >= n/6 samples)
+  }
+  // The dual-number derivative in the blend band against central differences.
+  const WheelState s{0.02, 0.0, 4e-4, 2.5e-4 / r};
+  for (int j = 0; j < 2; ++j) {
+    WheelState ds;
+    (j == 0 ? ds.v_t : ds.omega) = 1.0;
+    WheelForces d;
+    w.evaluate(s, ds, SoilTangent{}, d);
+    const double h = 1e-9;
+    WheelState sp = s, sm = s;
+    (j == 0 ? sp.v_t : sp.omega) += h;
+    (j == 0 ? sm.v_t : sm.omega) -= h;
+    const double fd = (w.evaluate(sp).contact_slip - w.evaluate(sm).contact_slip) / (2.0 * h);
+    EXPECT_NEAR(d.contact_slip, fd, 1e-5 * std::abs(fd)) << (j == 0 ? "d/dv_t" : "d/domega");
+    EXPECT_GT(std::abs(fd), 1.0);
+  }
+}
