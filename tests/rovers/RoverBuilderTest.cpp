@@ -63,9 +63,8 @@ RoverDescription rcpLoadedToStarboard() {
 
 // Soft soil at rest (the rover_sim --at-rest defaults: Azimi damping
 // 600 N s/m, v_eps 0.02 m/s): mean normal forces over the last 0.25 s of a
-// 1.5 s run. Settle: from the design pose, with the options this check was
-// validated with; QuasiStatic (the default start): from the quasi-static
-// at-rest pose, at the engine's default integrator options.
+// 1.5 s run. Settle: from the design pose; QuasiStatic: from the
+// quasi-static at-rest pose; both at the engine's default integrator options.
 std::vector<double> softNormalForces(const RoverDescription& d,
                                      SimulationOptions::Start start = SimulationOptions::Start::Settle) {
   BuildOptions o;
@@ -79,23 +78,14 @@ std::vector<double> softNormalForces(const RoverDescription& d,
   so.start = start;
   so.duration = 1.5;
   so.integrator.absolute_tolerance = 1e-12;
-  // The options the design-pose check was validated with (fixed point,
-  // inexact inner ALF solves). Under the engine's newer defaults (Auto
-  // corrector, inner_tolerance = 0) the MER-class hits the corrector cap at
-  // >10 % of the settling steps and settles 1.3 % off the static loads:
-  // README, Known limits. From the quasi-static pose the same inexact inner
-  // solves break the port-starboard symmetry (0.8 N of 276 N after 1.5 s: the
-  // pose is already at rest, so the inexact solves' errors are all that moves
-  // it); the default options keep it.
-  if (start == SimulationOptions::Start::Settle) {
-    so.integrator.corrector = mbd::Corrector::FixedPoint;
-    so.integrator.inner_tolerance = 0.1;
-  }
+  // The default integrator options for both starts. (The design-pose start
+  // used to need the fixed point with inexact inner solves: with the
+  // defaults the MER-class capped the corrector at >10 % of its settling
+  // steps, because the multipass soil of its followers flipped with the sign
+  // of the creeping leaders' slip; WheelForces::contact_slip.)
   so.window_s = 0.25;
   const SimulationResult r = simulateRover(d, m, so);
-  // At rest a step barely moves the state, so the corrector's relative test
-  // is sometimes not met within the cap; these must stay a small minority.
-  EXPECT_LT(r.stats.corrector_cap_hits, r.stats.steps / 10);
+  EXPECT_EQ(r.stats.corrector_cap_hits, 0);
   std::vector<double> N(d.wheels.size(), 0.0);
   int n = 0;
   for (const Sample& x : r.history)

@@ -97,10 +97,11 @@ struct Kernels {
 
 // Bodies (6-wide blocks): the kernels of the ALF loop (Formulation.cpp),
 // which run several times per solve. Same arithmetic, in the same order, as
-// the generic kernels above (bit-for-bit equal results: the at-rest runs on
-// joint stops are chaotic enough that rounding changes move them), with less
-// memory traffic: each slot's block of x, or of y, stays in registers for
-// all rows of a row block, and y is written once (no zeroing pass).
+// the generic kernels above (bit-for-bit equal results), with less memory
+// traffic: each slot's block of x, or of y, stays in registers for all rows
+// of a row block, and y is written once (no zeroing pass). Summing a row's
+// products lane by lane over its slots, one reduction per row, was tried:
+// 1 % fewer instructions for the RCP run, not worth the different rounding.
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using CMap6 = Eigen::Map<const Vec6>;
 

@@ -184,17 +184,12 @@ SimulationResult simulateRover(const RoverDescription& d, const RoverModel& m, c
       // diagonal-block estimate ignores the constraints: 39 at t = 0, 2.6 in
       // the RCP's steady climb, where the fixed point converges in about one
       // iteration); once the start-up has passed, the fixed point is the
-      // cheaper step (RoverSimulation.hpp, README rover_sim "Speed").
-      // A model held at rest (every wheel and steering motor at zero rate)
-      // starts in its own equilibrium, where the fixed point converges
-      // (RCP, calibrated, soil A: 1.6 iterations per 1 ms step, no cap hit)
-      // and modified Newton does not (193 cap hits in 2000 steps: at zero
-      // slip velocity the stale iteration matrix of the regularized soil
-      // forces does not contract; README Known limits): it runs the fixed
-      // point, as the settled start does after its settling phase.
-      if (iopt.corrector == mbd::Corrector::Auto && m.options.at_rest)
-        iopt.corrector = mbd::Corrector::FixedPoint;
-      else if (iopt.corrector == mbd::Corrector::Auto && iopt.auto_return_steps == 0)
+      // cheaper step (RoverSimulation.hpp, README rover_sim "Speed"). Held
+      // at rest too: Newton converges there (it did not while the multipass
+      // soil flipped with the sign of a creeping leader's slip; see
+      // WheelForces::contact_slip) and returns to the fixed point after
+      // kAutoReturnSteps one-iteration steps.
+      if (iopt.corrector == mbd::Corrector::Auto && iopt.auto_return_steps == 0)
         iopt.auto_return_steps = kAutoReturnSteps;
     }
   }

@@ -65,12 +65,33 @@
 
 namespace rover::description {
 
+/// ALF stopping tolerance of the rover runs (FormulationOptions::tolerance;
+/// the engine's default, 1e-12, serves its reference solutions: Andrews,
+/// Bricard, the order tests). The stopping rule is on the last change of
+/// vdot, |dvdot|_inf <= tol (|vdot|_inf + 1 m/s^2): at 1e-9 a step moves q by
+/// beta h^2 tol ~ 2.5e-16 m per unit of vdot at h = 1 ms, four orders below
+/// the corrector's tolerance (1e-12 m). Measured on the RCP, soil A, 10 deg,
+/// 10 s (rover_sim, callgrind): 1e-12 / 1e-10 / 1e-9 / 1e-8 take 3.67 /
+/// 3.36 / 3.21 / 3.07 G instructions with 45169 / 36815 / 32333 / 27967 ALF
+/// solves, and the same 1146 projections but at 1e-8 (1298: the looser
+/// solves start to leave drift); the wheel loads agree to 1e-12 N, the slip
+/// to 1e-14. The iterations saved were at round-off, where the contraction
+/// safeguard also refactored L for nothing (1213 / 989 / 916 / 859
+/// factorizations).
+inline constexpr double kRoverAlfTolerance = 1e-9;
+
+inline mbd::FormulationOptions roverFormulationOptions() {
+  mbd::FormulationOptions f;
+  f.tolerance = kRoverAlfTolerance;
+  return f;
+}
+
 struct SimulationOptions {
   enum class Start { QuasiStatic, Settle };  ///< soft-soil start-up (file comment)
   Start start = Start::Settle;
   double duration = 10.0;        ///< [s]
   mbd::IntegratorOptions integrator;  ///< step = the main step h [s]
-  mbd::FormulationOptions formulation;
+  mbd::FormulationOptions formulation = roverFormulationOptions();
   double settle_s = 0.2;         ///< soft soil, Start::Settle: start-up phase [s]
   double settle_step = 1e-4;     ///< its step [s]
   double sample_interval = 0.01; ///< history sampling [s]
