@@ -22,7 +22,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -381,8 +383,22 @@ int main(int argc, char** argv) {
       notes.insert(notes.end(), r.notes.begin(), r.notes.end());
       // ---- output (written only after the run succeeded)
       makeOutputDirectory(out_dir);
-      writeHistory(fs::path(out_dir) / "history.csv", d, r);
-      writeFigures(out_dir, d.name, r);
+      {
+        // history.csv is formatted and synced to disk while gnuplot draws the
+        // figures: independent outputs, and most of each one's wall time is
+        // waiting (fsync, the gnuplot child), so even on one core they
+        // overlap. An error in either is thrown after both have finished.
+        auto history = std::async(std::launch::async,
+                                  [&] { writeHistory(fs::path(out_dir) / "history.csv", d, r); });
+        std::exception_ptr figures_error;
+        try {
+          writeFigures(out_dir, d.name, r);
+        } catch (...) {
+          figures_error = std::current_exception();
+        }
+        history.get();
+        if (figures_error) std::rethrow_exception(figures_error);
+      }
       simulated_s = r.simulated_s;
       sum["duration_s"] = r.simulated_s;
       sum["step_s"] = so.integrator.step;
@@ -414,7 +430,9 @@ int main(int argc, char** argv) {
                        {"newton_iterations", r.stats.newton_iterations},
                        {"corrector_switches", r.stats.corrector_switches},
                        {"corrector_returns", r.stats.corrector_returns},
-                       {"redone_steps", r.stats.redone_steps}};
+                       {"redone_steps", r.stats.redone_steps},
+                       {"projection_corrections", r.stats.projection_corrections},
+                       {"projections_skipped", r.stats.projections_skipped}};
     }
     // Wall and CPU time of the whole tool, output and gnuplot included (the
     // CPU time is the one to compare on a loaded machine).
