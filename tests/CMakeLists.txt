@@ -16,34 +16,15 @@
 option(ROVER_UNITY_TESTS "Compile the test suites as unity builds (batches)" ON)
 set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
 # Files with a file-local helper of the same name and signature as one in
-# another file of their batch (soilB(), kWheel, run(), ...): compiled on their
-# own. Renaming the helper lets a file join a batch again; a new file that
-# collides fails to compile with "redefinition of '{anonymous}::...'": add it here.
-# The same for using-directives: rovers/ has both rover::rovers::RoverDescription
-# (planar) and rover::description::RoverDescription (3-D), so the files with
-# `using namespace rover::description` compile alone.
+# another file of their batch (soilB(), kWheel, run(), ...) fail to compile
+# with "redefinition of '{anonymous}::...'"; a file-scope using-directive
+# leaks into the files after it (rovers/ has both rover::rovers::RoverDescription,
+# planar, and rover::description::RoverDescription, 3-D). Such a file wraps
+# its body (helpers, using-directives and tests) in a namespace named after
+# it (e.g. `namespace regimes_test`), which keeps both to the file; the files
+# listed here compile on their own instead.
 set(ROVER_UNITY_SKIP
-  multibody/BricardTest.cpp
-  multibody/FreeBodyTest.cpp
-  optimize/LoadConcavityTest.cpp
-  optimize/LoadQuasiStaticCurveTest.cpp
-  optimize/MultipassOptimumTest.cpp
-  rovers/DescriptionFileTest.cpp
-  rovers/JointStopRcpTest.cpp
-  rovers/DescriptionParametersTest.cpp
-  rovers/RoverBuilderTest.cpp
-  rovers/PlanarRoverFileTest.cpp
-  rovers/ClimbableSlopeTest.cpp
-  rovers/QuasiStaticRoverTest.cpp
-  rovers/VelocityMotorBuilderTest.cpp
-  rovers/RcpStaticsTest.cpp
-  rovers/RoverSimTest.cpp
-  studies/RunLockTest.cpp
-  studies/StepClimbDynamicTest.cpp
-  terramechanics/RegimesTest.cpp
-  terramechanics/SingleWheelToolTest.cpp
-  wheelsoil/WheelSoilJacobianTest.cpp
-  wheelsoil/WheelSoilLateralTest.cpp
+  rovers/JointStopRcpTest.cpp  # its helpers collide (not wrapped yet)
 )
 
 set(ROVER_PCH_MIN_UNITS 8)

@@ -22,6 +22,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/terramechanics/Multipass.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace load_concavity_test {
+
 using namespace rover;
 using namespace rover::opt;
 
@@ -290,3 +294,5 @@ TEST(LoadConcavity, ModelCurvesAreCheckedBySampling) {
 }
 
 }  // namespace
+
+}  // namespace load_concavity_test

@@ -13,6 +13,10 @@
 #include "rover/terramechanics/Multipass.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace load_quasi_static_curve_test {
+
 using namespace rover;
 using namespace rover::opt;
 
@@ -123,3 +127,5 @@ TEST(LoadQuasiStaticCurve, DomainIsBoundedByTheSoilCapacity) {
   EXPECT_THROW(QuasiStaticCurve(w, 1.5), InputError);
   EXPECT_THROW(QuasiStaticCurve(w, 0.5, 0.0), InputError);
 }
+
+}  // namespace load_quasi_static_curve_test

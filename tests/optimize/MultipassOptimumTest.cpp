@@ -18,6 +18,10 @@
 #include "rover/optimize/loads/QuasiStaticCurve.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace multipass_optimum_test {
+
 using namespace rover;
 using namespace rover::opt;
 
@@ -222,3 +226,5 @@ TEST(MultipassOptimum, AnalysisPipelineReportsConsistentChecks) {
     EXPECT_EQ(a.model_line.size(), 15u);
   }
 }
+
+}  // namespace multipass_optimum_test

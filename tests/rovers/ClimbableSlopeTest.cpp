@@ -10,6 +10,10 @@
 #include "rover/core/Error.hpp"
 #include "rover/rovers/quasistatic/ClimbableSlope.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace climbable_slope_test {
+
 using namespace rover;
 using namespace rover::quasistatic;
 
@@ -70,3 +74,5 @@ TEST(ClimbableSlope, BracketLimitedAndBadOptions) {
 }
 
 }  // namespace
+
+}  // namespace climbable_slope_test

@@ -15,6 +15,10 @@
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/EquationCount.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace description_file_test {
+
 using namespace rover;
 using namespace rover::description;
 using rover::test::lineOf;
@@ -432,3 +436,5 @@ TEST(DescriptionFiles, JointLimitsReadAndRefuseBadValues) {
   expectFailure(replaced(kTiny, free, free + "limits_deg = [-10.0, 10.0]\n" + k), "limits_deg",
                 "joints.root.limits_deg", "revolute");
 }
+
+}  // namespace description_file_test

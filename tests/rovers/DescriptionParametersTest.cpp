@@ -9,6 +9,10 @@
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/RimSpeed.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace description_parameters_test {
+
 using namespace rover;
 using namespace rover::description;
 
@@ -176,3 +180,5 @@ TEST(DesignParameters, MeanRimSpeedIsOmegaTimesRadius) {
   none.motors.clear();
   EXPECT_THROW(meanRimSpeed(none), InputError);
 }
+
+}  // namespace description_parameters_test

@@ -6,6 +6,10 @@
 #include "rover/core/Error.hpp"
 #include "rover/rovers/PlanarRoverFile.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace planar_rover_file_test {
+
 using namespace rover;
 using namespace rover::rovers;
 
@@ -146,3 +150,5 @@ TEST(PlanarRoverFile, FieldRulesOfTheSharedTomlReader) {
     EXPECT_EQ(std::string(e.what()), "bad.toml:17: field 'predictive.c_z': must be >= 0");
   }
 }
+
+}  // namespace planar_rover_file_test

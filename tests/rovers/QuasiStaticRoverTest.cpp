@@ -23,6 +23,10 @@
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace quasi_static_rover_test {
+
 using namespace rover;
 using namespace rover::description;
 using namespace rover::quasistatic;
@@ -336,3 +340,5 @@ TEST(QuasiStaticRover, VelocityMotorsObeyTheirLawAndAStiffGainApproachesTheLock)
     }
   }
 }
+
+}  // namespace quasi_static_rover_test

@@ -11,6 +11,10 @@
 #include "rover/rovers/description/DesignParameters.hpp"
 #include "rover/rovers/description/StaticWheelLoads.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace rcp_statics_test {
+
 using namespace rover;
 using namespace rover::description;
 
@@ -265,3 +269,5 @@ TEST(StaticWheelLoads, SampleNfdUsesOneOverPMinusOne) {
   l.normal_N = {181.5, 259.1, 271.8, 181.5, 259.1, 271.8};
   EXPECT_NEAR(sampleNfd(l), 43.72, 0.005);
 }
+
+}  // namespace rcp_statics_test

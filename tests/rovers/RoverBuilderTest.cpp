@@ -15,6 +15,10 @@
 #include "rover/rovers/description/StaticWheelLoads.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace rover_builder_test {
+
 using namespace rover;
 using namespace rover::description;
 
@@ -236,3 +240,5 @@ TEST(RoverBuilder, PayloadMergedByParallelAxisTheorem) {
                      mb * (db.x() * db.x() + db.y() * db.y()) + mp * (dp.x() * dp.x() + dp.y() * dp.y());
   EXPECT_NEAR(merged.inertia_B(2, 2), Jzz, 1e-12 * Jzz);
 }
+
+}  // namespace rover_builder_test

@@ -13,6 +13,10 @@
 
 #include "DescriptionTestSupport.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace rover_sim_test {
+
 using nlohmann::json;
 using rover::test::lineOf;
 using rover::test::replaced;
@@ -186,3 +190,5 @@ TEST(RoverSim, ShortSoftSoilRunsWriteHistoryAndSummary) {
       EXPECT_EQ(h.find("nan"), std::string::npos);
     }
 }
+
+}  // namespace rover_sim_test

@@ -16,6 +16,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace velocity_motor_builder_test {
+
 using namespace rover;
 using namespace rover::description;
 
@@ -164,3 +168,5 @@ TEST(VelocityMotorBuilder, MotorsTooWeakForTheSlopeSaturateAtTLimAndTheRoverRoll
   EXPECT_LT(a_expected, -0.5);
   EXPECT_NEAR(a_measured, a_expected, 2e-3 * std::abs(a_expected));
 }
+
+}  // namespace velocity_motor_builder_test

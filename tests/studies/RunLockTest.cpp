@@ -16,6 +16,10 @@
 #include "rover/core/Error.hpp"
 #include "rover/optimize/sweep/RunLock.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace run_lock_test {
+
 using namespace rover;
 using namespace rover::test;
 
@@ -224,3 +228,5 @@ TEST(RunLock, TheLockFileNamesItsHolderAndIsRemovedOnRelease) {
   }
   EXPECT_TRUE(listing(dir).empty()) << listing(dir).front();
 }
+
+}  // namespace run_lock_test

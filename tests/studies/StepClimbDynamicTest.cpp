@@ -16,6 +16,10 @@
 #include "rover/rovers/description/RoverDescriptionFile.hpp"
 #include "rover/studies/chapter4/StepClimbDynamic.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace step_climb_dynamic_test {
+
 using namespace rover;
 namespace ch4 = rover::study::chapter4;
 using mbd::Vec3;
@@ -239,3 +243,5 @@ TEST(StepClimbDynamic, RcpClimbsTheLowStepWithTheWorkBalanced) {
       description::applyDesignParameters(dynamicRcp(), {{"bogie_torque_Nm", -30.0}}), 0.1, law, front, 0.0, 120.0, 1.0);
   EXPECT_LT(need30, need0 - 2.0);
 }
+
+}  // namespace step_climb_dynamic_test

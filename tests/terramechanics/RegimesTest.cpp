@@ -7,6 +7,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/terramechanics/WongReeceWheel.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace regimes_test {
+
 using namespace rover::terra;
 
 namespace {
@@ -231,3 +235,5 @@ TEST(Wheel, GrouserHeightAddsToTheRadius) {
   EXPECT_DOUBLE_EQ(a.traction, b.traction);
   EXPECT_DOUBLE_EQ(a.normal, b.normal);
 }
+
+}  // namespace regimes_test

@@ -12,6 +12,10 @@
 #include "TestTempDir.hpp"
 #include "rover/core/Csv.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace single_wheel_tool_test {
+
 namespace {
 struct Run {
   int status = -1;
@@ -87,3 +91,5 @@ TEST(SingleWheelTool, BadSoilFileNamesFileLineAndField) {
   EXPECT_NE(r.err.find(soil.string() + ":6: field 'k_phi'"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 }
+
+}  // namespace single_wheel_tool_test

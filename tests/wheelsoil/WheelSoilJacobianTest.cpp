@@ -14,6 +14,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace wheel_soil_jacobian_test {
+
 using namespace rover;
 using namespace rover::wheelsoil;
 using mbd::Mat3;
@@ -212,3 +216,5 @@ TEST(WheelSoilJacobian, ZeroOutOfContact) {
     EXPECT_EQ(dv[static_cast<std::size_t>(k)].norm(), 0.0);
   }
 }
+
+}  // namespace wheel_soil_jacobian_test

@@ -15,6 +15,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/wheelsoil/WheelSoilForce.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace wheel_soil_lateral_test {
+
 using namespace rover;
 using namespace rover::wheelsoil;
 using mbd::Mat3;
@@ -327,3 +331,5 @@ TEST(WheelSoilLateral, SideSlopeHeldByTheLateralForce) {
   EXPECT_EQ(off.F_y, 0.0);
   EXPECT_NEAR(off.v_y, -W * std::sin(slope) / m * T, 1e-6 * W * std::sin(slope) / m * T);
 }
+
+}  // namespace wheel_soil_lateral_test
