@@ -30,6 +30,11 @@ function(rover_engine_module module)
   target_link_libraries(rover_${module} PRIVATE $<BUILD_INTERFACE:rover_warnings>)
   # No errno from libm: lets GCC fuse sin/cos into sincos and vectorize.
   target_compile_options(rover_${module} PRIVATE -fno-math-errno)
+  # The modules whose code runs in every simulation step stay at -O3 when the
+  # rest of a Release build is -O2 (ROVER_RELEASE_O2, top-level CMakeLists.txt).
+  if(ROVER_RELEASE_O2 AND module MATCHES "^(terramechanics|multibody|wheelsoil)$")
+    target_compile_options(rover_${module} PRIVATE $<$<CONFIG:Release>:-O3>)
+  endif()
   set_property(GLOBAL APPEND PROPERTY ROVER_ENGINE_MODULES rover_${module})
 endfunction()
 
