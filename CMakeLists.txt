@@ -44,9 +44,9 @@ endif()
 
 # Build time (issue 18): Release compiles at -O2 instead of CMake's -O3 (about
 # 8 % less compile CPU), except the engine modules of the stepping path
-# (terramechanics, multibody, wheelsoil: engine/CMakeLists.txt), which keep -O3:
-# at -O2 everywhere rover_sim executes 12.7 % more instructions (README, Build
-# time). Later flags win, so these options override CMAKE_CXX_FLAGS_RELEASE;
+# (terramechanics, multibody, wheelsoil) and the quasi-static solver, which keep
+# -O3 (engine/CMakeLists.txt): at -O2 everywhere rover_sim executes 12.7 % more
+# instructions (README, Build time). Later flags win, so these options override CMAKE_CXX_FLAGS_RELEASE;
 # -DROVER_RELEASE_O2=OFF keeps CMake's flags for every unit.
 option(ROVER_RELEASE_O2 "Release: -O2 outside the engine's stepping-path modules" ON)
 if(ROVER_RELEASE_O2)

@@ -64,6 +64,12 @@ rover_engine_module(wheelsoil)
 target_link_libraries(rover_wheelsoil PUBLIC rover_terramechanics rover_terrain rover_multibody)
 
 rover_engine_module(rovers)
+# The quasi-static solver (studies, optimize) also keeps -O3: at -O2 its tests
+# execute 5 % more instructions (README, Build time) for 1.7 CPU s of compile.
+if(ROVER_RELEASE_O2)
+  set_source_files_properties(src/rovers/quasistatic/QuasiStaticRover.cpp
+    PROPERTIES COMPILE_OPTIONS $<$<CONFIG:Release>:-O3>)
+endif()
 target_link_libraries(rover_rovers PUBLIC rover_wheelsoil
   PRIVATE $<BUILD_INTERFACE:rover_toml_fields> tomlplusplus::tomlplusplus)
 
