@@ -30,6 +30,11 @@ function(rover_engine_module module)
   target_link_libraries(rover_${module} PRIVATE $<BUILD_INTERFACE:rover_warnings>)
   # No errno from libm: lets GCC fuse sin/cos into sincos and vectorize.
   target_compile_options(rover_${module} PRIVATE -fno-math-errno)
+  # The modules whose code runs in every simulation step stay at -O3 when the
+  # rest of a Release build is -O2 (ROVER_RELEASE_O2, top-level CMakeLists.txt).
+  if(ROVER_RELEASE_O2 AND module MATCHES "^(terramechanics|multibody|wheelsoil)$")
+    target_compile_options(rover_${module} PRIVATE $<$<CONFIG:Release>:-O3>)
+  endif()
   set_property(GLOBAL APPEND PROPERTY ROVER_ENGINE_MODULES rover_${module})
 endfunction()
 
@@ -59,6 +64,12 @@ rover_engine_module(wheelsoil)
 target_link_libraries(rover_wheelsoil PUBLIC rover_terramechanics rover_terrain rover_multibody)
 
 rover_engine_module(rovers)
+# The quasi-static solver (studies, optimize) also keeps -O3: at -O2 its tests
+# execute 5 % more instructions (README, Build time) for 1.7 CPU s of compile.
+if(ROVER_RELEASE_O2)
+  set_source_files_properties(src/rovers/quasistatic/QuasiStaticRover.cpp
+    PROPERTIES COMPILE_OPTIONS $<$<CONFIG:Release>:-O3>)
+endif()
 target_link_libraries(rover_rovers PUBLIC rover_wheelsoil
   PRIVATE $<BUILD_INTERFACE:rover_toml_fields> tomlplusplus::tomlplusplus)
 

@@ -7,6 +7,10 @@
 #include "rover/terramechanics/SoilFile.hpp"
 #include "rover/terramechanics/WongReeceWheel.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace regimes_test {
+
 using namespace rover::terra;
 
 namespace {
@@ -284,3 +288,5 @@ TEST(Regimes, ContactSlipIsTheSlipInMotionZeroAtRestAndContinuous) {
     EXPECT_GT(std::abs(fd), 1.0);
   }
 }
+
+}  // namespace regimes_test
