@@ -25,7 +25,10 @@
 // steady state of the rover on all six wheels: steady by the window
 // criterion, every wheel's steady mean normal force at least
 // `min_load_fraction` of the mean wheel load, the body's mean pitch within
-// `max_pitch_deg` (chapter4::RunValidity). The rest run and the 12 deg climb
+// `max_pitch_deg` (chapter4::RunValidity), and the 12 deg climb not a stall
+// (RunCheck::stalled: the wheels spinning at full rate while the rover
+// stands, slip ~0.99; before this rule a re-run fitted the 87 % slip of
+// Table 4.5 case 2 with one, objective 0.279). The rest run and the 12 deg climb
 // add `penalty` x RunCheck::violation (0 when valid, continuous in the loads
 // and the pitch) to the objective, so an invalid design cannot meet a
 // target: it pays at least `penalty` x (its shortfall) more than the misfit.
@@ -178,7 +181,7 @@ class Calibrator {
     for (const char* n : {"rest_weight_N", "nfd_rest_N", "nfd_rest_population_N", "nfd_static_N", "rest_steady",
                           "max_slope_deg", "slope_bracket_lo_deg", "slope_bracket_hi_deg", "slip_at_lo",
                           "slip_at_hi", "slope_bracketed", "slope_runs", "nfd_slope12_N", "slip_slope12",
-                          "slope12_steady", "rest_min_normal_N", "rest_mean_normal_N", "rest_pitch_deg",
+                          "slope12_steady", "slope12_stalled", "rest_min_normal_N", "rest_mean_normal_N", "rest_pitch_deg",
                           "slope12_min_normal_N", "slope12_mean_normal_N", "slope12_pitch_deg", "rest_valid",
                           "slope12_valid", "valid", "violation", "r_nfd_rest", "r_max_slope", "r_nfd_slope12",
                           "r_slip_slope12", "misfit", "objective", "best_objective"})
@@ -267,7 +270,7 @@ class Calibrator {
     v.insert(v.end(), {e.weight, e.nfd_rest, e.nfd_rest_population, e.nfd_static, e.rest_steady,
                        e.slope.max_slope_deg, e.slope.lo_deg, e.slope.hi_deg, e.slope.slip_lo, e.slope.slip_hi,
                        e.slope.bracketed ? 1.0 : 0.0, static_cast<double>(e.slope.runs.size()), e.nfd12, e.slip12,
-                       e.steady12, e.rest_check.min_normal_N, e.rest_check.mean_normal_N, e.rest_check.pitch_deg,
+                       e.steady12, e.check12.stalled ? 1.0 : 0.0, e.rest_check.min_normal_N, e.rest_check.mean_normal_N, e.rest_check.pitch_deg,
                        e.check12.min_normal_N, e.check12.mean_normal_N, e.check12.pitch_deg,
                        e.rest_check.valid(V) ? 1.0 : 0.0, e.check12.valid(V) ? 1.0 : 0.0, validOf(e, s_) ? 1.0 : 0.0,
                        violationOf(e, s_)});
@@ -320,6 +323,7 @@ class Calibrator {
         e.rest_check.mean_normal_N = t.number(row, col("rest_mean_normal_N"));
         e.rest_check.pitch_deg = t.number(row, col("rest_pitch_deg"));
         e.check12.steady = e.steady12 == 1.0;
+        e.check12.stalled = t.number(row, col("slope12_stalled")) == 1.0;
         e.check12.min_normal_N = t.number(row, col("slope12_min_normal_N"));
         e.check12.mean_normal_N = t.number(row, col("slope12_mean_normal_N"));
         e.check12.pitch_deg = t.number(row, col("slope12_pitch_deg"));
@@ -533,7 +537,7 @@ struct CalibrateRcp : study::Study {
     const std::string validity_note =
         std::string("; best evaluation valid: ") + (best_valid ? "yes" : "no") + " (every wheel >= " +
         formatNumber(s.validity.min_load_fraction) + " x mean load, |pitch| <= " + formatNumber(s.validity.max_pitch_deg) +
-        " deg, steady; smallest 12 deg wheel load " + formatNumber(t.number(*best, t.column("slope12_min_normal_N"))) +
+        " deg, steady, 12 deg climb not stalled; smallest 12 deg wheel load " + formatNumber(t.number(*best, t.column("slope12_min_normal_N"))) +
         " N)";
     nlohmann::ordered_json targets = nlohmann::ordered_json::array();
     std::vector<study::ThesisComparisonRow> cmp;

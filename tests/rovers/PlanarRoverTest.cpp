@@ -13,6 +13,10 @@
 #include "rover/rovers/PlanarRover.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its using-directives would leak into the files
+// after it in a unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace planar_rover_test {
+
 using namespace rover;
 using namespace rover::rovers;
 using rover::rovers::support::randomRover;
@@ -300,3 +304,5 @@ TEST(PlanarRover, HelpersMoveTheCentreOfMassAndComposeThePayload) {
   // Parallel axes: 1 + 10 (0.2^2 + 0.1^2) + 0.2 + 5 (0.4^2 + 0.2^2).
   EXPECT_NEAR(w.body_inertia, 1.0 + 10 * 0.05 + 0.2 + 5 * 0.2, 1e-12);
 }
+
+}  // namespace planar_rover_test

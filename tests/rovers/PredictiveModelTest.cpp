@@ -13,6 +13,10 @@
 #include "rover/terramechanics/QuasiStaticWheel.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
+// The file's own namespace: its using-directives would leak into the files
+// after it in a unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace predictive_model_test {
+
 using namespace rover;
 using namespace rover::rovers;
 
@@ -162,3 +166,5 @@ TEST(PredictiveModel, CoupledDrawbarPullIsTheNetTangentialForceOfTheSoil) {
   }
   EXPECT_NEAR(total, p.totalMass() * p.gravity, 1e-6 * total);
 }
+
+}  // namespace predictive_model_test

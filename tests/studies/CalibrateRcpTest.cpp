@@ -174,4 +174,11 @@ TEST(CalibrateRcp, RunCheckViolationIsZeroExactlyWhenValid) {
   c = ch4::RunCheck{true, 24.0 * (1.0 - 1e-9), 240.0, 0.0};
   EXPECT_FALSE(c.valid(v));
   EXPECT_NEAR(c.violation(v), 0.0, 1e-8);
+  // A stall (the wheels spinning, the rover standing) is no valid run and
+  // costs 1, as an unsteady one does.
+  c = ch4::RunCheck{true, 240.0, 240.0, 0.0};
+  EXPECT_TRUE(c.valid(v));
+  c.stalled = true;
+  EXPECT_FALSE(c.valid(v));
+  EXPECT_DOUBLE_EQ(c.violation(v), 1.0);
 }

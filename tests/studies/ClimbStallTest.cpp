@@ -41,6 +41,12 @@ TEST(ClimbStall, TheDugInStateOfSlope3IsAStallNotAClimb) {
   EXPECT_NEAR(qs.slip, 0.3233, 0.01);
   EXPECT_FALSE(qs.stalled);
   EXPECT_TRUE(qs.climbed);
+  // The slope run the max-slope search and calibrate_rcp read: the same
+  // stall, flagged, so no valid run.
+  const SlopeRun run = runSlope(d, soil, 8.7, o);
+  EXPECT_GT(run.slip, 0.97);
+  EXPECT_TRUE(run.check.stalled);
+  EXPECT_FALSE(run.check.valid(RunValidity{}));
 }
 
 // The threshold itself: 2 v_eps of speed along the travel, from either side;

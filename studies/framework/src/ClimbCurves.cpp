@@ -52,10 +52,6 @@ double slipOscillation(const SimulationResult& r) {
   return out;
 }
 
-bool isStall(double slip, double rim_speed, double v_eps) {
-  return slip < 1.0 && (1.0 - slip) * std::abs(rim_speed) < kStallSpeedFactor * v_eps;
-}
-
 Climb climbDynamic(const RoverDescription& desc, const terra::Soil& soil, double slope_deg,
                    const RoverRunOptions& options, double oscillation_limit) {
   TerrainSpec t;

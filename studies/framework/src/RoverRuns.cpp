@@ -5,6 +5,7 @@
 #include <future>
 
 #include "rover/core/Error.hpp"
+#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/terramechanics/SoilFile.hpp"
 
 namespace rover::study::chapter4 {
@@ -49,8 +50,12 @@ SimulationResult runRover(const RoverDescription& desc, const terra::Soil& soil,
   return simulateRover(desc, model, so);
 }
 
+bool isStall(double slip, double rim_speed, double v_eps) {
+  return slip < 1.0 && (1.0 - slip) * std::abs(rim_speed) < kStallSpeedFactor * v_eps;
+}
+
 double RunCheck::violation(const RunValidity& v) const {
-  double x = steady ? 0.0 : 1.0;
+  double x = (steady ? 0.0 : 1.0) + (stalled ? 1.0 : 0.0);
   const double need = v.min_load_fraction * mean_normal_N;
   if (need > 0.0) x += std::max(0.0, 1.0 - min_normal_N / need);
   if (v.max_pitch_deg > 0.0) x += std::max(0.0, std::abs(pitch_deg) / v.max_pitch_deg - 1.0);
@@ -94,6 +99,9 @@ SlopeRun runSlope(const RoverDescription& desc, const terra::Soil& soil, double 
   t.slope_deg = slope_deg;
   const SimulationResult r = runRover(desc, soil, t, false, o);
   SlopeRun out{slope_deg, r.steady.rover_slip, r.steady.nfd_sample, r.steady.reached, checkRun(r), {}};
+  // The driving runs' v_eps (runRover): the stall sits at ~0.8 of it.
+  out.check.stalled =
+      r.steady.reached && isStall(out.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
   for (const Sample::Wheel& w : r.steady.wheels) out.normal_N.push_back(w.normal);
   return out;
 }

@@ -72,14 +72,7 @@ struct Climb {
   double slip_oscillation = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Stall threshold, in units of the speed regularization v_eps (Climb::stalled):
-/// the stalled state sits at 0.81-0.83 v_eps, the slowest climbs below the
-/// thesis's 90 % slip limit at over 5 v_eps (0.1 x the RCP's 70 mm/s rim
-/// speed).
-inline constexpr double kStallSpeedFactor = 2.0;
-/// Whether a steady state at `slip` is a stall (Climb::stalled) for a rover
-/// of mean rim speed `rim_speed` [m/s] under speed regularization `v_eps` [m/s].
-bool isStall(double slip, double rim_speed, double v_eps);
+// kStallSpeedFactor and isStall(): RoverRuns.hpp.
 
 /// Largest swing (max - min) of a loaded wheel's slip (steady mean normal
 /// force at least 5 % of the mean wheel load: an unloaded wheel's slip means

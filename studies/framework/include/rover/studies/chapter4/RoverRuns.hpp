@@ -33,6 +33,15 @@ namespace rover::study::chapter4 {
 inline constexpr double kDrivingSpeedRegularization = 1e-3;
 inline constexpr double kAtRestSpeedRegularization = 0.02;
 
+/// Stall threshold, in units of the speed regularization v_eps (Climb::stalled,
+/// RunCheck::stalled): the stalled state sits at 0.81-0.83 v_eps, the slowest
+/// climbs below the thesis's 90 % slip limit at over 5 v_eps (0.1 x the RCP's
+/// 70 mm/s rim speed).
+inline constexpr double kStallSpeedFactor = 2.0;
+/// Whether a steady state at `slip` is a stall (Climb::stalled) for a rover
+/// of mean rim speed `rim_speed` [m/s] under speed regularization `v_eps` [m/s].
+bool isStall(double slip, double rim_speed, double v_eps);
+
 struct RoverRunOptions {
   double duration_s = 4.0;    ///< simulated time of one run [s]
   double step_s = 1e-3;       ///< main step [s]
@@ -81,12 +90,17 @@ struct RunCheck {
   double min_normal_N = 0.0;   ///< smallest steady mean normal force [N]
   double mean_normal_N = 0.0;  ///< mean of the steady mean normal forces [N]
   double pitch_deg = 0.0;      ///< mean body pitch, nose up > 0 [deg]
+  /// A driving run's steady state is a stall (isStall, docs/dig_in.md): the
+  /// wheels spin at full rate while the rover stands at ~0.8 v_eps. Not the
+  /// thesis's climb at 99 % slip, so not a valid run (a calibration that
+  /// took it for one fitted the 87 % slip of Table 4.5 case 2 with it).
+  bool stalled = false;
   bool loaded(const RunValidity& v) const { return min_normal_N >= v.min_load_fraction * mean_normal_N; }
   bool level(const RunValidity& v) const { return std::abs(pitch_deg) <= v.max_pitch_deg; }
-  bool valid(const RunValidity& v) const { return steady && loaded(v) && level(v); }
+  bool valid(const RunValidity& v) const { return steady && !stalled && loaded(v) && level(v); }
   /// 0 for a valid run, > 0 otherwise, continuous in the loads and the pitch
   /// (a penalty an optimizer can descend): (1 - min / (fraction x mean))^+ +
-  /// (|pitch| / max - 1)^+ + (1 if not steady).
+  /// (|pitch| / max - 1)^+ + (1 if not steady) + (1 if stalled).
   double violation(const RunValidity& v) const;
 };
 RunCheck checkRun(const description::SimulationResult& result);
