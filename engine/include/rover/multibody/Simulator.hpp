@@ -29,7 +29,10 @@
 /// one corrector iteration per step. The converged step is the same.
 /// Hitting the cap is counted in stats() and reported once
 /// per run to the warning handler (stderr by default). Then, for the
-/// augmented Lagrangian, the mass-orthogonal projections of q and v.
+/// augmented Lagrangian, the mass-orthogonal projections of q and v, unless
+/// the converged corrector's last evaluation predicts them idle (first order
+/// in the last update; IntegratorOptions::predict_idle_projection): then the
+/// projections' own evaluation is skipped, since it would correct nothing.
 ///
 /// Factorization reuse (ALF): the lead matrix L = M + A^T alpha A is
 /// assembled and factored at the predictor evaluation, but only every
