@@ -226,9 +226,10 @@ void WheelSoilForce::mapForces(WheelReading& rd, double r) const {
 // WongReeceWheel::evaluate with a direction); the wrench f = [F; s x F + T_c]
 // with F = (F_t - R_c) t + F_n n_p + F_y u, T_c = -T_r u + r F_y t is then
 // differentiated by the product rule. A follower's soil depends on its
-// leader's slip i_L (multipass): f(i_L) of Eq. (4.8) moves c, K, K_y, the
-// density and (moduli_follow_density) k_c, k_phi, which gives the block of the
-// follower's wrench with respect to the leader's body through di_L/d(v_t, omega).
+// leader's contact slip i_L (multipass): f(i_L) of Eq. (4.8) moves c, K, K_y,
+// the density and (moduli_follow_density) k_c, k_phi, which gives the block of
+// the follower's wrench with respect to the leader's body through
+// di_L/d(v_t, omega), from the leader's dual-number evaluation.
 namespace {
 using Mat3x12 = Eigen::Matrix<double, 3, 12>;
 using mbd::skew;

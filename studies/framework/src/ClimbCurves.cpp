@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "rover/core/Error.hpp"
-#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
 
 namespace rover::study::chapter4 {
@@ -68,7 +67,7 @@ Climb climbDynamic(const RoverDescription& desc, const terra::Soil& soil, double
   c.slip = r.steady.rover_slip;
   c.nfd_sample_N = r.steady.nfd_sample;
   c.slip_oscillation = slipOscillation(r);
-  c.stalled = r.steady.reached && isStall(c.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+  c.stalled = r.steady.reached && isStall(c.slip, desc);
   c.climbed = r.steady.reached && c.slip >= 0.0 && c.slip < 1.0 && !c.stalled &&
               c.slip_oscillation < oscillation_limit;
   c.slid_back = c.slip >= 1.0;
@@ -90,7 +89,7 @@ Climb climbQuasiStatic(const RoverDescription& desc, const terra::Soil& soil, do
     c.slip = r.rover_slip;
     c.nfd_sample_N = r.nfd_sample_N;
     // The quasi-static equations have the stall as a root too (docs/dig_in.md).
-    c.stalled = isStall(c.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+    c.stalled = isStall(c.slip, desc);
     c.climbed = c.slip >= 0.0 && c.slip < 1.0 && !c.stalled;
     std::vector<std::string> names;
     std::vector<double> n;

@@ -54,6 +54,10 @@ bool isStall(double slip, double rim_speed, double v_eps) {
   return slip < 1.0 && (1.0 - slip) * std::abs(rim_speed) < kStallSpeedFactor * v_eps;
 }
 
+bool isStall(double slip, const RoverDescription& desc) {
+  return isStall(slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+}
+
 double RunCheck::violation(const RunValidity& v) const {
   double x = (steady ? 0.0 : 1.0) + (stalled ? 1.0 : 0.0);
   const double need = v.min_load_fraction * mean_normal_N;
@@ -99,9 +103,7 @@ SlopeRun runSlope(const RoverDescription& desc, const terra::Soil& soil, double 
   t.slope_deg = slope_deg;
   const SimulationResult r = runRover(desc, soil, t, false, o);
   SlopeRun out{slope_deg, r.steady.rover_slip, r.steady.nfd_sample, r.steady.reached, checkRun(r), {}};
-  // The driving runs' v_eps (runRover): the stall sits at ~0.8 of it.
-  out.check.stalled =
-      r.steady.reached && isStall(out.slip, description::meanRimSpeed(desc), kDrivingSpeedRegularization);
+  out.check.stalled = r.steady.reached && isStall(out.slip, desc);
   for (const Sample::Wheel& w : r.steady.wheels) out.normal_N.push_back(w.normal);
   return out;
 }

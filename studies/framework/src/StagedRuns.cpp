@@ -6,9 +6,7 @@
 #include <limits>
 
 #include "rover/core/Error.hpp"
-#include "rover/rovers/description/RimSpeed.hpp"
 #include "rover/rovers/quasistatic/QuasiStaticRover.hpp"
-#include "rover/studies/chapter4/ClimbCurves.hpp"
 
 namespace rover::study::chapter4 {
 
@@ -215,9 +213,8 @@ opt::Evaluator stagedEvaluator(std::shared_ptr<const std::vector<StagedScenario>
       // criterion met, every wheel on the ground, the body not tipped over
       // (the model has no body-ground contact), and (free body) moving: a
       // stall, wheels spinning while the rover stands, is no driving state
-      // (ClimbCurves.hpp isStall, docs/dig_in.md).
-      const bool stalled = !drawbar && st.mean.reached &&
-                           isStall(st.mean.rover_slip, description::meanRimSpeed(sc.desc), kDrivingSpeedRegularization);
+      // (RoverRuns.hpp isStall, docs/dig_in.md).
+      const bool stalled = !drawbar && st.mean.reached && isStall(st.mean.rover_slip, sc.desc);
       set("stalled", stalled ? 1.0 : 0.0);
       set("valid", st.mean.reached && st.wheels_loaded && !stalled && std::abs(pitch) < kMaxPitchDeg ? 1.0 : 0.0);
       // Joint stops (rcp.toml's bogie limits): how many sit on a stop over

@@ -96,8 +96,8 @@ class WheelSoilData final : public mbd::ForceElementData {
     terra::WongReeceWheel model;  // on the current soil (multipass)
     terra::Soil current;          // the soil this wheel sees, reused storage
     WheelReading reading;
-    // d(slip)/d[x | v] of this wheel's body at the last jacobian(), for the
-    // multipass block of its follower.
+    // d(contact_slip)/d[x | v] of this wheel's body at the last jacobian(),
+    // for the multipass block of its follower.
     Eigen::Matrix<double, 1, 12> dslip = Eigen::Matrix<double, 1, 12>::Zero();
   };
   std::vector<Wheel> wheels_;

@@ -24,9 +24,7 @@
 /// in a row, Newton again (the step redone) if the fixed point fails. When
 /// the quasi-static solve fails (no equilibrium at rest, a terrain that is
 /// not a plane, a description it cannot represent) the run falls back to
-/// Settle and says so in SimulationResult::notes. A model held at rest
-/// (BuildOptions::at_rest) runs the fixed-point corrector from this pose
-/// (RoverSimulation.cpp says why). Not the default: near the model's second,
+/// Settle and says so in SimulationResult::notes. Not the default: near the model's second,
 /// dug-in steady state the two starts can end in different states
 /// (payload_effect's staged 45 kg run: slip 0.987 from this pose, 0.224 from
 /// the design pose, 0.227 quasi-static; README rover_sim), and the Chapter 4

@@ -41,6 +41,9 @@ inline constexpr double kStallSpeedFactor = 2.0;
 /// Whether a steady state at `slip` is a stall (Climb::stalled) for a rover
 /// of mean rim speed `rim_speed` [m/s] under speed regularization `v_eps` [m/s].
 bool isStall(double slip, double rim_speed, double v_eps);
+/// isStall() for a driving run of `desc` (runRover's v_eps,
+/// kDrivingSpeedRegularization, and the description's mean rim speed).
+bool isStall(double slip, const description::RoverDescription& desc);
 
 struct RoverRunOptions {
   double duration_s = 4.0;    ///< simulated time of one run [s]
