@@ -27,6 +27,7 @@ include(RoverDependencies)
 include(RoverVersion)
 include(RoverModule)
 include(RoverPch)
+include(RoverUnity)
 
 add_library(rover_warnings INTERFACE)
 target_compile_options(rover_warnings INTERFACE -Wall -Wextra)

@@ -30,6 +30,7 @@ function(rover_engine_module module)
   target_link_libraries(rover_${module} PRIVATE $<BUILD_INTERFACE:rover_warnings>)
   # No errno from libm: lets GCC fuse sin/cos into sincos and vectorize.
   target_compile_options(rover_${module} PRIVATE -fno-math-errno)
+  rover_unity_library(rover_${module})
   # The modules whose code runs in every simulation step stay at -O3 when the
   # rest of a Release build is -O2 (ROVER_RELEASE_O2, top-level CMakeLists.txt).
   if(ROVER_RELEASE_O2 AND module MATCHES "^(terramechanics|multibody|wheelsoil)$")
@@ -45,6 +46,7 @@ target_link_libraries(rover_toml_fields INTERFACE tomlplusplus::tomlplusplus)
 
 rover_engine_module(core ${ROVER_BUILDINFO_CPP})
 add_dependencies(rover_core rover_buildinfo)
+set_source_files_properties(${ROVER_BUILDINFO_CPP} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Provenance.hpp declares nlohmann::json through json_fwd.hpp: the include
 # path is public, the full header is included only where JSON is built.
 target_link_libraries(rover_core PUBLIC nlohmann_json::nlohmann_json

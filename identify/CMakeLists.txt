@@ -7,6 +7,7 @@ endif()
 add_library(identify ${IDENTIFY_SOURCES})
 add_library(rover::identify ALIAS identify)
 set_target_properties(identify PROPERTIES OUTPUT_NAME rover_identify)
+rover_unity_library(identify)
 target_include_directories(identify PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(identify PUBLIC engine Ceres::ceres PRIVATE Boost::headers $<BUILD_INTERFACE:rover_warnings>)

@@ -8,6 +8,7 @@ endif()
 add_library(optimize ${OPTIMIZE_SOURCES})
 add_library(rover::optimize ALIAS optimize)
 set_target_properties(optimize PROPERTIES OUTPUT_NAME rover_optimize)
+rover_unity_library(optimize)
 target_include_directories(optimize PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(optimize

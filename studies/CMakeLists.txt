@@ -12,6 +12,7 @@ endif()
 file(GLOB STUDIES_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/src/*.cpp)
 add_library(studies_framework STATIC ${STUDIES_FRAMEWORK_SOURCES})
 add_library(rover::studies ALIAS studies_framework)
+rover_unity_library(studies_framework)
 target_include_directories(studies_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/framework/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(studies_framework PROPERTIES EXPORT_NAME studies OUTPUT_NAME rover_studies)

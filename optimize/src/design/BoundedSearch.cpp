@@ -10,13 +10,13 @@
 namespace rover::opt {
 
 namespace {
-struct Context {
+struct SearchContext {
   const std::function<double(const std::vector<double>&)>* f;
   LocalSearchResult* best;
 };
 double trampoline(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // BOBYQA is derivative-free
-  auto* c = static_cast<Context*>(data);
+  auto* c = static_cast<SearchContext*>(data);
   std::vector<double> p(x, x + n);
   const double v = (*c->f)(p);
   ++c->best->evaluations;
@@ -36,7 +36,7 @@ LocalSearchResult localBoundedSearch(const std::function<double(const std::vecto
   LocalSearchResult best;
   best.f = std::numeric_limits<double>::infinity();
   for (std::size_t d = 0; d < x0.size(); ++d) x0[d] = std::clamp(x0[d], lo[d], hi[d]);
-  Context ctx{&f, &best};
+  SearchContext ctx{&f, &best};
   // BOBYQA needs n >= 2 (it builds a quadratic model on 2n+1 points); NLopt
   // accepts n = 1 for it, but a one-dimensional trust region is fine too.
   nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(x0.size()));

@@ -49,7 +49,7 @@ double balancingOffset(const rovers::PlanarRoverParameters& p, double a) {
 
 namespace {
 
-struct Context {
+struct BalanceContext {
   const rovers::RoverDescription* rover;
   BalanceVariable variable;
   double acceleration;
@@ -64,7 +64,7 @@ struct Context {
 };
 
 double balanceObjective(unsigned, const double* x, double* grad, void* data) {
-  auto* c = static_cast<Context*>(data);
+  auto* c = static_cast<BalanceContext*>(data);
   const double d = c->difference(x[0]) / c->weight;
   if (grad) {
     const double dp = c->difference(x[0] + c->step) / c->weight;
@@ -85,7 +85,7 @@ BalanceOptimum equalizeNormalReactions(const rovers::RoverDescription& rover, Ba
                                        double acceleration, const BalanceOptions& o) {
   checkBounds(o);
   const rovers::PlanarRoverParameters c = rover.rover();
-  Context ctx{&rover, variable, acceleration, c.totalMass() * c.gravity, 1e-6 * (o.upper - o.lower)};
+  BalanceContext ctx{&rover, variable, acceleration, c.totalMass() * c.gravity, 1e-6 * (o.upper - o.lower)};
   nlopt::opt opt(nlopt::LD_SLSQP, 1);
   opt.set_min_objective(balanceObjective, &ctx);
   opt.set_lower_bounds({o.lower});

@@ -16,7 +16,7 @@ nlopt::algorithm algorithmOf(const std::string& name) {
   throw InputError("replayMinimizer: unknown algorithm '" + name + "' (neldermead, bobyqa, cobyla, sbplx)");
 }
 
-struct Context {
+struct ReplayContext {
   const ReplayObjective* objective;
   std::size_t last;
   std::size_t calls = 0;
@@ -42,10 +42,10 @@ ReplayOutcome replayMinimizer(const ReplayableMinimizerOptions& o, std::size_t l
   opt.set_xtol_abs(xtol);
   opt.set_ftol_abs(o.f_tolerance_abs);
   opt.set_maxeval(o.max_evaluations);
-  Context ctx{&objective, last};
+  ReplayContext ctx{&objective, last};
   opt.set_min_objective(
       [](const std::vector<double>& xv, std::vector<double>&, void* data) -> double {
-        Context& c = *static_cast<Context*>(data);
+        ReplayContext& c = *static_cast<ReplayContext*>(data);
         if (c.calls > c.last) {
           c.cut = true;
           throw nlopt::forced_stop();

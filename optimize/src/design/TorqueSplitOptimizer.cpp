@@ -10,7 +10,7 @@
 namespace rover::opt {
 namespace {
 
-struct Context {
+struct SplitContext {
   const rovers::PlanarRoverParameters* rover = nullptr;
   double acceleration = 0.0;
   double last_u = std::numeric_limits<double>::quiet_NaN();
@@ -31,7 +31,7 @@ struct Context {
 };
 
 struct ConstraintData {
-  Context* context;
+  SplitContext* context;
   int wheel;
   double sign;
 };
@@ -65,7 +65,7 @@ TorqueSplitOptimum minimizeVirtualFriction(const rovers::PlanarRoverParameters& 
   if (acceleration == 0.0 || !std::isfinite(acceleration))
     throw InputError("minimizeVirtualFriction: the acceleration must be finite and non-zero "
                      "(at a = 0 no traction is needed and every alpha is optimal)");
-  Context ctx;
+  SplitContext ctx;
   ctx.rover = &rover;
   ctx.acceleration = acceleration;
   nlopt::opt opt(nlopt::LN_COBYLA, 2);

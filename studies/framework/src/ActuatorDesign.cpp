@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 #include "rover/core/Error.hpp"
 #include "rover/core/Csv.hpp"
@@ -16,7 +17,6 @@ namespace rover::study::chapter4 {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 mbd::Vec3 in3(const Vec2& v) { return {v.x(), v.y(), 0.0}; }
 
@@ -70,8 +70,8 @@ double closedFormTransmission(const ActuatorGeometry& g, double theta) {
 std::pair<double, double> closedFormSingularAngles(const ActuatorGeometry& g) {
   // Collinear A, B, C: C(theta) along +AB (shortest) or -AB (longest).
   const double toward = std::atan2(g.B.y(), g.B.x()) - std::atan2(g.C.y(), g.C.x());
-  auto wrap = [](double a) { return std::remainder(a, 2.0 * kPi); };
-  return {wrap(toward), wrap(toward + kPi)};
+  auto wrap = [](double a) { return std::remainder(a, 2.0 * std::numbers::pi); };
+  return {wrap(toward), wrap(toward + std::numbers::pi)};
 }
 
 MechanismPose solveMechanism(const ActuatorGeometry& g, double theta, double force, double max_step) {
@@ -195,14 +195,14 @@ PathLayout pathLayout(const ClimbGeometry& g) {
   if (h >= r) {
     p.x_ground_end = g.step_x - r;
     p.wall = h - r;
-    p.alpha_start = kPi;
+    p.alpha_start = std::numbers::pi;
   } else {
     const double dx = std::sqrt(r * r - (r - h) * (r - h));
     p.x_ground_end = g.step_x - dx;
     p.wall = 0.0;
     p.alpha_start = std::atan2(r - h, -dx);
   }
-  p.top_start = p.wall + r * (p.alpha_start - 0.5 * kPi);
+  p.top_start = p.wall + r * (p.alpha_start - 0.5 * std::numbers::pi);
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "rover/core/Error.hpp"
 #include "rover/rovers/description/StaticWheelLoads.hpp"
@@ -15,7 +16,6 @@ using namespace rover::description;
 namespace qs = rover::quasistatic;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
@@ -247,7 +247,7 @@ ObservativeLoads observativeLoads(const RoverDescription& d, double slope_deg, d
   // The observative contact force of wheel k is N_k y + F_k x with
   // F_k = c_k N_k + f_k: an equal friction coefficient c (no shares) or the
   // given shares f of the downhill weight.
-  const double a = slope_deg * kPi / 180.0;
+  const double a = slope_deg * std::numbers::pi / 180.0;
   const double W = d.totalMass() * g;
   StaticLoadCase lc;
   lc.gravity_W = Vec3(-g * std::sin(a), -g * std::cos(a), 0.0);
