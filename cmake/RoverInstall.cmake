@@ -33,6 +33,11 @@ install(TARGETS ${_libraries} EXPORT roverkitTargets
 get_property(_tools GLOBAL PROPERTY ROVER_TOOLS)
 get_property(_studies GLOBAL PROPERTY ROVER_INSTALLED_STUDIES)
 install(TARGETS ${_tools} ${_studies} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# bin/<study>: a symbolic link to the multi-call `studies` (studies/CMakeLists.txt).
+get_property(_study_links GLOBAL PROPERTY ROVER_STUDY_LINKS)
+foreach(name ${_study_links})
+  install(CODE "file(CREATE_LINK studies \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/${name}\" SYMBOLIC)")
+endforeach()
 
 foreach(dir engine/include optimize/include identify/include studies/framework/include)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir})

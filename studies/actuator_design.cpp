@@ -37,6 +37,9 @@
 using namespace rover;
 namespace ch4 = rover::study::chapter4;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace actuator_design_study {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -480,3 +483,5 @@ void ActuatorDesign::report(study::Report& r) const {
 }  // namespace
 
 ROVER_STUDY(ActuatorDesign);
+
+}  // namespace actuator_design_study

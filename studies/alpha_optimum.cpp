@@ -19,6 +19,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace alpha_optimum_study {
 namespace {
 
 // Columns of the check against the fine sweep of alpha.
@@ -128,3 +131,5 @@ struct AlphaOptimum : study::Study {
 }  // namespace
 
 ROVER_STUDY(AlphaOptimum);
+
+}  // namespace alpha_optimum_study

@@ -24,6 +24,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace alpha_sweep_study {
 namespace {
 
 struct AlphaSweep : study::Study {
@@ -147,3 +150,5 @@ struct AlphaSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(AlphaSweep);
+
+}  // namespace alpha_sweep_study

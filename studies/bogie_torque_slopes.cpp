@@ -36,6 +36,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace bogie_torque_slopes_study {
 namespace {
 
 // Table 4.4 (L1196-L1202): slope angle per case; soils in data/soils/.
@@ -289,3 +292,5 @@ struct BogieTorqueSlopes : study::Study {
 }  // namespace
 
 ROVER_STUDY(BogieTorqueSlopes);
+
+}  // namespace bogie_torque_slopes_study

@@ -72,6 +72,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace calibrate_rcp_study {
 namespace {
 
 // The targets (thesis value, line) in objective order.
@@ -601,3 +604,5 @@ struct CalibrateRcp : study::Study {
 }  // namespace
 
 ROVER_STUDY(CalibrateRcp);
+
+}  // namespace calibrate_rcp_study

@@ -19,6 +19,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace com_optimum_study {
 namespace {
 
 // Columns of the check against the fine sweep of the variable.
@@ -122,3 +125,5 @@ struct ComOptimum : study::Study {
 }  // namespace
 
 ROVER_STUDY(ComOptimum);
+
+}  // namespace com_optimum_study

@@ -27,6 +27,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace com_sweep_study {
 namespace {
 
 std::vector<double> range(double first, double step, int count) {
@@ -155,3 +158,5 @@ struct ComSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(ComSweep);
+
+}  // namespace com_sweep_study

@@ -44,6 +44,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace dbp_experiments_study {
 namespace {
 
 // Table 4.7 (L1306-L1313).
@@ -253,3 +256,5 @@ struct DbpExperiments : study::Study {
 }  // namespace
 
 ROVER_STUDY(DbpExperiments);
+
+}  // namespace dbp_experiments_study

@@ -23,6 +23,9 @@
 
 using namespace rover;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace fd_vs_fn_study {
 namespace {
 
 
@@ -109,3 +112,5 @@ struct FdVsFn : study::Study {
 }  // namespace
 
 ROVER_STUDY(FdVsFn);
+
+}  // namespace fd_vs_fn_study

@@ -28,6 +28,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace juno_configurations_study {
 namespace {
 
 struct JunoConfigurations : study::Study {
@@ -162,3 +165,5 @@ struct JunoConfigurations : study::Study {
 }  // namespace
 
 ROVER_STUDY(JunoConfigurations);
+
+}  // namespace juno_configurations_study

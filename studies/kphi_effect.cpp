@@ -48,6 +48,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace kphi_effect_study {
 namespace {
 
 struct KphiEffect : study::Study {
@@ -201,3 +204,5 @@ struct KphiEffect : study::Study {
 }  // namespace
 
 ROVER_STUDY(KphiEffect);
+
+}  // namespace kphi_effect_study

@@ -34,6 +34,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace max_slope_vs_nfd_study {
 namespace {
 
 struct MaxSlopeVsNfd : study::Study {
@@ -149,3 +152,5 @@ struct MaxSlopeVsNfd : study::Study {
 }  // namespace
 
 ROVER_STUDY(MaxSlopeVsNfd);
+
+}  // namespace max_slope_vs_nfd_study

@@ -25,6 +25,9 @@
 
 using namespace rover;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace multipass_fig447_study {
 namespace {
 
 struct Case {
@@ -122,3 +125,5 @@ struct MultipassFig447 : study::Study {
 }  // namespace
 
 ROVER_STUDY(MultipassFig447);
+
+}  // namespace multipass_fig447_study

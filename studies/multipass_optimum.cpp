@@ -46,6 +46,9 @@
 
 using namespace rover;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace multipass_optimum_study {
 namespace {
 
 
@@ -382,3 +385,5 @@ struct MultipassOptimum : study::Study {
 }  // namespace
 
 ROVER_STUDY(MultipassOptimum);
+
+}  // namespace multipass_optimum_study

@@ -39,6 +39,9 @@
 using namespace rover;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace multipass_realized_study {
 namespace {
 
 constexpr int kAxles = 3;
@@ -306,3 +309,5 @@ struct MultipassRealized : study::Study {
 }  // namespace
 
 ROVER_STUDY(MultipassRealized);
+
+}  // namespace multipass_realized_study

@@ -58,6 +58,9 @@ namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 namespace qs = rover::quasistatic;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace multipass_rover_study {
 namespace {
 
 const char* kAxles[3] = {"front", "middle", "rear"};
@@ -449,3 +452,5 @@ struct MultipassRover : study::Study {
 }  // namespace
 
 ROVER_STUDY(MultipassRover);
+
+}  // namespace multipass_rover_study

@@ -33,6 +33,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace nfd_slope_slip_study {
 namespace {
 
 struct NfdSlopeSlip : study::Study {
@@ -121,3 +124,5 @@ struct NfdSlopeSlip : study::Study {
 }  // namespace
 
 ROVER_STUDY(NfdSlopeSlip);
+
+}  // namespace nfd_slope_slip_study

@@ -35,6 +35,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace online_actuation_study {
 namespace {
 
 struct OnlineActuation : study::Study {
@@ -176,3 +179,5 @@ struct OnlineActuation : study::Study {
 }  // namespace
 
 ROVER_STUDY(OnlineActuation);
+
+}  // namespace online_actuation_study

@@ -41,6 +41,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace payload_effect_study {
 namespace {
 
 // Slip of a curve at NFD x by linear interpolation in NFD order (NaN outside).
@@ -188,3 +191,5 @@ struct PayloadEffect : study::Study {
 }  // namespace
 
 ROVER_STUDY(PayloadEffect);
+
+}  // namespace payload_effect_study

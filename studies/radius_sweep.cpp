@@ -23,6 +23,9 @@
 using namespace rover;
 namespace ch3 = rover::study::chapter3;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace radius_sweep_study {
 namespace {
 
 struct RadiusSweep : study::Study {
@@ -104,3 +107,5 @@ struct RadiusSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(RadiusSweep);
+
+}  // namespace radius_sweep_study

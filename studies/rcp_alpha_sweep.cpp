@@ -16,6 +16,9 @@
 using namespace rover;
 namespace ch4 = rover::study::chapter4;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace rcp_alpha_sweep_study {
 namespace {
 const ch4::RcpSweepSpec kSpec{"torque_ratio",
                               "Torque ratio alpha = T_(a+1)/T_a, front to rear [-]",
@@ -39,3 +42,5 @@ struct RcpAlphaSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(RcpAlphaSweep);
+
+}  // namespace rcp_alpha_sweep_study

@@ -12,6 +12,9 @@
 using namespace rover;
 namespace ch4 = rover::study::chapter4;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace rcp_com_sweep_study {
 namespace {
 const ch4::RcpSweepSpec kSpec{"payload_x_m",
                               "Movable mass position x [m]",
@@ -35,3 +38,5 @@ struct RcpComSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(RcpComSweep);
+
+}  // namespace rcp_com_sweep_study

@@ -62,6 +62,9 @@
 using namespace rover;
 namespace qs = rover::quasistatic;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace rcp_design_optimum_study {
 namespace {
 
 // Objective name -> the key of its value in best.json and results.csv, and
@@ -866,3 +869,5 @@ void RcpDesignOptimum::report(study::Report& r) const {
 }  // namespace
 
 ROVER_STUDY(RcpDesignOptimum);
+
+}  // namespace rcp_design_optimum_study

@@ -13,6 +13,9 @@
 using namespace rover;
 namespace ch4 = rover::study::chapter4;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace rcp_radius_sweep_study {
 namespace {
 const ch4::RcpSweepSpec kSpec{"wheel_radius_m",
                               "Wheel radius r [m]",
@@ -36,3 +39,5 @@ struct RcpRadiusSweep : study::Study {
 }  // namespace
 
 ROVER_STUDY(RcpRadiusSweep);
+
+}  // namespace rcp_radius_sweep_study

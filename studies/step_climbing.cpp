@@ -57,6 +57,9 @@ using namespace rover;
 namespace ch4 = rover::study::chapter4;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace step_climbing_study {
 namespace {
 
 struct Settings {
@@ -629,3 +632,5 @@ void StepClimbing::report(study::Report& r) const {
 }  // namespace
 
 ROVER_STUDY(StepClimbing);
+
+}  // namespace step_climbing_study

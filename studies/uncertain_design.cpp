@@ -64,6 +64,9 @@ using namespace rover;
 namespace qs = rover::quasistatic;
 namespace desc = rover::description;
 
+// Named after the file: the predefined studies compile as unity batches
+// (studies/CMakeLists.txt), so each file keeps its helpers to itself.
+namespace uncertain_design_study {
 namespace {
 
 struct QuestionSpec {
@@ -612,3 +615,5 @@ void UncertainDesign::report(study::Report& r) const {
 }  // namespace
 
 ROVER_STUDY(UncertainDesign);
+
+}  // namespace uncertain_design_study

@@ -21,11 +21,10 @@ set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
 # leaks into the files after it (rovers/ has both rover::rovers::RoverDescription,
 # planar, and rover::description::RoverDescription, 3-D). Such a file wraps
 # its body (helpers, using-directives and tests) in a namespace named after
-# it (e.g. `namespace regimes_test`), which keeps both to the file; the files
-# listed here compile on their own instead.
-set(ROVER_UNITY_SKIP
-  rovers/JointStopRcpTest.cpp  # its helpers collide (not wrapped yet)
-)
+# it (e.g. `namespace regimes_test`), which keeps both to the file; a file
+# listed here would compile on its own instead (none is, since every file
+# that collided is wrapped).
+set(ROVER_UNITY_SKIP)
 
 set(ROVER_PCH_MIN_UNITS 8)
 function(rover_add_test_suite name dir)

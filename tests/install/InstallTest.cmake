@@ -24,7 +24,8 @@ endfunction()
 
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(f lib/cmake/roverkit/roverkitConfig.cmake include/rover/studies/Study.hpp
-          include/rover/multibody/MultibodySystem.hpp share/roverkit/data/soils/A.toml bin/studies bin/single_wheel)
+          include/rover/multibody/MultibodySystem.hpp share/roverkit/data/soils/A.toml bin/studies bin/kphi_effect
+          bin/single_wheel)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
   endif()

@@ -15,6 +15,10 @@
 #include "QuasiStaticTestSupport.hpp"
 #include "rover/multibody/RevoluteStop.hpp"
 
+// The file's own namespace: its helpers and using-directives share names with
+// other files of its unity batch (tests/CMakeLists.txt, ROVER_UNITY_TESTS).
+namespace joint_stop_rcp_test {
+
 using namespace rover;
 using namespace rover::description;
 using namespace rover::quasistatic;
@@ -217,3 +221,5 @@ TEST(RcpJointStops, QuasiStaticAndSettledDynamicAgreeWithAStopEngaged) {
     }
   EXPECT_TRUE(found);
 }
+
+}  // namespace joint_stop_rcp_test

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "ChildProcess.hpp"
@@ -274,6 +276,32 @@ TEST(StudyExecutable, IndexListsThePredefinedStudiesWithTheirThesisFigures) {
   EXPECT_EQ(out.find("example_quadrature"), std::string::npos) << "examples are not predefined studies";
   EXPECT_EQ(run({bin("studies"), "--names"}, base / "names", &out), 0);
   EXPECT_NE(out.find("fd_vs_fn\n"), std::string::npos);
+}
+
+// The predefined studies are one multi-call executable (studies/CMakeLists.txt):
+// bin/<study> is a link to `studies`, which runs the study named by argv[0],
+// or by its first argument. Each name must reach its own study: the parameter
+// listing (defaults and descriptions are the study's own) is the same both
+// ways, and differs from every other study's.
+TEST(StudyExecutable, EveryPredefinedStudyRunsUnderItsNameAndAsAStudiesArgument) {
+  const fs::path base = scratch("multicall");
+  std::string names;
+  ASSERT_EQ(run({bin("studies"), "--names"}, base / "names", &names), 0);
+  std::istringstream in(names);
+  std::set<std::string> listings;
+  int count = 0;
+  for (std::string name; std::getline(in, name);) {
+    ++count;
+    EXPECT_TRUE(fs::is_symlink(bin(name))) << name;
+    std::string direct, through;
+    ASSERT_EQ(run({bin(name), "--list-params"}, base / (name + "_direct"), &direct), 0) << name;
+    ASSERT_EQ(run({bin("studies"), name, "--list-params"}, base / (name + "_through"), &through), 0) << name;
+    EXPECT_EQ(direct, through) << name;
+    EXPECT_NE(direct.find("seed"), std::string::npos) << name << "\n" << direct;
+    listings.insert(direct);
+  }
+  EXPECT_GE(count, 20);
+  EXPECT_EQ(listings.size(), static_cast<std::size_t>(count)) << "two names ran the same study";
 }
 
 TEST(StudyExecutable, ProgressGoesToStderrUnlessQuiet) {

@@ -1,12 +1,20 @@
-// studies: the index of the predefined studies, with the one-line purpose of
-// each and the thesis figure or table it reproduces.
+// studies: the predefined studies in one multi-call executable, and their
+// index (the one-line purpose of each and the thesis figure or table it
+// reproduces). bin/<study> is a symbolic link to this executable
+// (studies/CMakeLists.txt: the studies compile as unity batches, so they are
+// linked once, here); run under a study's name, it runs that study.
 //
+//   <study> ...       the study (bin/<study>, a link to this executable)
+//   studies <study> ...
+//                     the same
 //   studies           the table
 //   studies --names   the names only, one per line (for scripts)
 //   studies report [RESULTS_DIR]
 //                     RESULTS_DIR/index.html and a report.html per study folder
 //                     (default results/), from the result files alone
+#include <filesystem>
 #include <iostream>
+#include <string>
 #include <string_view>
 
 #include "rover/core/Error.hpp"
@@ -14,14 +22,18 @@
 #include "rover/studies/StudyRunner.hpp"
 
 int main(int argc, char** argv) {
+  const std::string self = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "";
+  if (const auto* study = rover::study::findStudy(self)) return rover::study::runStudy(*study, argc, argv);
   const std::string_view arg = argc > 1 ? argv[1] : "";
+  if (const auto* study = rover::study::findStudy(arg)) return rover::study::runStudy(*study, argc - 1, argv + 1);
   if (arg == "--names") {
     for (const auto& s : rover::study::registeredStudies()) std::cout << s->info().name << '\n';
     return 0;
   }
   if (arg == "--help" || arg == "-h") {
-    std::cout << "studies: lists the predefined studies.\n  studies          table of name, thesis figure/table "
-                 "and purpose\n  studies --names  names only\n  studies report [RESULTS_DIR]\n"
+    std::cout << "studies: the predefined studies.\n  studies          table of name, thesis figure/table "
+                 "and purpose\n  studies --names  names only\n  studies <study> ...\n"
+                 "                   runs the study (as bin/<study> does)\n  studies report [RESULTS_DIR]\n"
                  "                   writes RESULTS_DIR/index.html and RESULTS_DIR/<study>/report.html "
                  "(default: results)\n";
     return 0;
@@ -44,10 +56,10 @@ int main(int argc, char** argv) {
     }
   }
   if (!arg.empty()) {
-    std::cerr << "studies: error: unknown argument '" << arg << "' (see --help)\n";
+    std::cerr << "studies: error: unknown argument or study '" << arg << "' (see --help)\n";
     return 2;
   }
-  std::cout << "Predefined studies (each is an executable in bin/):\n\n";
+  std::cout << "Predefined studies (each runs as bin/<study>):\n\n";
   rover::study::printIndex(std::cout);
   return 0;
 }
