@@ -32,7 +32,7 @@
 namespace rover::study {
 
 struct StudyInfo {
-  std::string name;        ///< executable name and default output directory results/<name>
+  std::string name;        ///< the command bin/<name> (file studies/<name>.cpp), default output results/<name>
   std::string purpose;     ///< one line
   std::string reproduces;  ///< thesis figure or table, e.g. "Figs. 4.3 and 4.4"; "-" if none
 };
