@@ -12,10 +12,16 @@
 # `SearchContext`, not `Context`), or define a macro. A namespace-scope
 # using-directive in one file is seen by the files after it in the batch; the
 # library files that have one (rover::description in the Chapter 4 study
-# framework, kinematics_detail in multibody) all name the same namespace
-# inside the same enclosing one. A unit with its own compile options
-# (QuasiStaticRover.cpp at -O3) and the generated BuildInfo.cpp (it changes
-# with every commit) compile alone.
+# framework) all name the same namespace inside the same enclosing one. A
+# unit with its own compile options (QuasiStaticRover.cpp at -O3) and the
+# generated BuildInfo.cpp (it changes with every commit) compile alone.
+#
+# Which libraries: core, terrain and rovers of the engine, optimize, identify,
+# the study framework and the predefined studies. The engine's stepping-path
+# modules (terramechanics, multibody, wheelsoil; engine/CMakeLists.txt)
+# compile file by file: in a batch GCC inlines differently (the 3x3 products
+# of the constraint rows become calls) and rover_sim executes 1.1 % more
+# instructions.
 #
 # Same compiler, flags and code, so the results are the same: with unity on
 # and off rover_sim writes a byte-identical history.csv (README, Build time).

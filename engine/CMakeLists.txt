@@ -30,11 +30,17 @@ function(rover_engine_module module)
   target_link_libraries(rover_${module} PRIVATE $<BUILD_INTERFACE:rover_warnings>)
   # No errno from libm: lets GCC fuse sin/cos into sincos and vectorize.
   target_compile_options(rover_${module} PRIVATE -fno-math-errno)
-  rover_unity_library(rover_${module})
-  # The modules whose code runs in every simulation step stay at -O3 when the
-  # rest of a Release build is -O2 (ROVER_RELEASE_O2, top-level CMakeLists.txt).
-  if(ROVER_RELEASE_O2 AND module MATCHES "^(terramechanics|multibody|wheelsoil)$")
-    target_compile_options(rover_${module} PRIVATE $<$<CONFIG:Release>:-O3>)
+  if(module MATCHES "^(terramechanics|multibody|wheelsoil)$")
+    # The modules whose code runs in every simulation step stay at -O3 when the
+    # rest of a Release build is -O2 (ROVER_RELEASE_O2, top-level CMakeLists.txt),
+    # and compile file by file: in a unity batch GCC stops inlining the 3x3
+    # products of the constraint rows (RevoluteLock::evaluate, pointRows) and
+    # rover_sim executes 1.1 % more instructions (README, Build time).
+    if(ROVER_RELEASE_O2)
+      target_compile_options(rover_${module} PRIVATE $<$<CONFIG:Release>:-O3>)
+    endif()
+  else()
+    rover_unity_library(rover_${module})
   endif()
   set_property(GLOBAL APPEND PROPERTY ROVER_ENGINE_MODULES rover_${module})
 endfunction()
