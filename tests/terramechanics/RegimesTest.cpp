@@ -14,6 +14,12 @@ namespace regimes_test {
 using namespace rover::terra;
 
 namespace {
+
+// A straight line through the wheel state (v_t, omega): v0 + t dv, w0 + t dw, t in [0, 1].
+struct Line {
+  double v0, w0, dv, dw;
+};
+
 const Wheel kWheel{0.175, 0.15, 0.0};
 
 Soil soilB() { return loadSoil(ROVER_SOURCE_DIR "/data/soils/B.toml"); }
@@ -159,7 +165,6 @@ TEST(Regimes, RestIsPurelyNormal) {
 TEST(Regimes, ContinuousAcrossEveryTransition) {
   const WongReeceWheel w(kWheel, soilB());
   const double r = kWheel.radius, eps = w.options().speed_regularization;
-  struct Line { double v0, w0, dv, dw; };
   const Line lines[] = {
       {-3 * eps, 0.5, 6 * eps, 0.0},             // v through 0, driving -> skidding backward
       {-3 * eps, -0.5, 6 * eps, 0.0},            // v through 0 with the wheel turning backwards
@@ -255,7 +260,6 @@ TEST(Regimes, ContactSlipIsTheSlipInMotionZeroAtRestAndContinuous) {
     EXPECT_LT(std::abs(f.contact_slip), 1e-12);
   }
   // v_t through 0 with the wheel spinning forwards (a stall) and backwards.
-  struct Line { double v0, w0, dv, dw; };
   for (const Line& L : {Line{-3 * eps, 0.5, 6 * eps, 0.0}, Line{-3 * eps, -0.5, 6 * eps, 0.0}}) {
     const int n = 4000;
     double max_step = 0.0, max_slip_step = 0.0, prev = 0.0, prev_slip = 0.0;

@@ -17,7 +17,6 @@ namespace rover::study::chapter4 {
 
 namespace {
 
-
 mbd::Vec3 in3(const Vec2& v) { return {v.x(), v.y(), 0.0}; }
 
 const description::Joint* pivotBetween(const description::RoverDescription& d, int body_1, int body_2) {

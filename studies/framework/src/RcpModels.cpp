@@ -15,10 +15,6 @@ namespace rover::study::chapter4 {
 using namespace rover::description;
 namespace qs = rover::quasistatic;
 
-namespace {
-
-}  // namespace
-
 double energyPerMetre(const qs::QuasiStaticResult& r) {
   if (!(r.body_speed_m_s > 0.0))
     throw ComputationError("energy per metre: the body speed " + std::to_string(r.body_speed_m_s) +
