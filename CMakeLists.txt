@@ -54,6 +54,27 @@ if(ROVER_RELEASE_O2)
   add_compile_options($<$<CONFIG:Release>:-O2>)
 endif()
 
+# Build time (issue 18): GCC spends 5-7 % of a unit's CPU in its garbage
+# collector (-ftime-report, "garbage collection"), which by default first runs
+# at a heap of 128 MiB (`ggc-min-heapsize`). A larger threshold skips most
+# collections; the object files are byte-identical, the price is memory (peak
+# 1.46 -> 1.83 GiB for the largest test unit). The threshold is a quarter of
+# the memory per logical core, between GCC's 128 MiB and 1 GiB, so a
+# parallel build on many cores with little memory keeps GCC's default.
+# -DROVER_GCC_GC_HEAP=OFF leaves GCC's default everywhere.
+option(ROVER_GCC_GC_HEAP "GCC: collect garbage later (faster compiles, more memory)" ON)
+if(ROVER_GCC_GC_HEAP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  cmake_host_system_information(RESULT rover_mem_mib QUERY TOTAL_PHYSICAL_MEMORY)
+  cmake_host_system_information(RESULT rover_cores QUERY NUMBER_OF_LOGICAL_CORES)
+  math(EXPR rover_gc_heap_kib "${rover_mem_mib} * 1024 / (4 * ${rover_cores})")
+  if(rover_gc_heap_kib GREATER 1048576)
+    set(rover_gc_heap_kib 1048576)
+  endif()
+  if(rover_gc_heap_kib GREATER 131072)
+    add_compile_options(--param=ggc-min-heapsize=${rover_gc_heap_kib})
+  endif()
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(optimize)
 add_subdirectory(identify)

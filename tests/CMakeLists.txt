@@ -26,6 +26,14 @@ set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
 # that collided is wrapped).
 set(ROVER_UNITY_SKIP)
 
+# Build time (issue 18): in Release the suites' own code compiles at -O1. The
+# libraries and executables they test keep their -O2/-O3; a test unit at -O1
+# takes 19 % less CPU (327 -> 264 s over the 17 units, compiled in pairs) and
+# its own code (assertions, fixtures, small Eigen expressions) is a small part
+# of a test's run time. No -ffast-math anywhere, so -O1 and -O2 compute the
+# same doubles. -DROVER_TESTS_O1=OFF compiles them like the rest.
+option(ROVER_TESTS_O1 "Release: compile the test suites' own code at -O1" ON)
+
 set(ROVER_PCH_MIN_UNITS 8)
 function(rover_add_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -37,6 +45,9 @@ function(rover_add_test_suite name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     ROVER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  if(ROVER_TESTS_O1)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   set_target_properties(${name} PROPERTIES
     UNITY_BUILD ${ROVER_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${ROVER_UNITY_TESTS_BATCH})
   set(batched 0)
