@@ -57,7 +57,8 @@ endif()
 # Build time (issue 18): GCC spends 5-7 % of a unit's CPU in its garbage
 # collector (-ftime-report, "garbage collection"), which by default first runs
 # at a heap of 128 MiB (`ggc-min-heapsize`). A larger threshold skips most
-# collections; the object files are byte-identical, the price is memory (peak
+# collections (about 3.5 % of the non-test compile CPU, README Build time);
+# the object files are byte-identical, the price is memory (peak
 # 1.46 -> 1.83 GiB for the largest test unit). The threshold is a quarter of
 # the memory per logical core (the machine's, or a container's cgroup limit
 # when lower), between GCC's 128 MiB and 1 GiB, so a parallel build on many

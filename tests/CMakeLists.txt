@@ -27,11 +27,12 @@ set(ROVER_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
 set(ROVER_UNITY_SKIP)
 
 # Build time (issue 18): in Release the suites' own code compiles at -O1. The
-# libraries and executables they test keep their -O2/-O3; a test unit at -O1
-# takes 19 % less CPU (327 -> 264 s over the 17 units, compiled in pairs) and
-# its own code (assertions, fixtures, small Eigen expressions) is a small part
-# of a test's run time. No -ffast-math anywhere, so -O1 and -O2 compute the
-# same doubles. -DROVER_TESTS_O1=OFF compiles them like the rest.
+# libraries and executables they test keep their -O2/-O3. The 17 test units
+# take 19 % less CPU at -O1 (327 -> 264 s, each compiled at both levels at
+# once; README, Build time), and their own code (assertions, fixtures, small
+# Eigen expressions) is a small part of a test's run time. No -ffast-math
+# anywhere, so -O1 and -O2 compute the same doubles. -DROVER_TESTS_O1=OFF
+# compiles them like the rest.
 option(ROVER_TESTS_O1 "Release: compile the test suites' own code at -O1" ON)
 
 set(ROVER_PCH_MIN_UNITS 8)
